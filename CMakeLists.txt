@@ -1,0 +1,38 @@
+cmake_minimum_required(VERSION 3.25)
+project(mdem VERSION 0.1.0 DESCRIPTION "Modified Distinct Element Method for cliff and slope collapse"
+        LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MDEM_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
+
+# Warnings as errors, one interface target for every project target.
+add_library(mdem_warnings INTERFACE)
+target_compile_options(mdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                               -Werror)
+# Reproducible floating point: no fused multiply-add contraction.
+add_compile_options(-ffp-contract=off)
+
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+
+execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE MDEM_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT MDEM_GIT_HASH)
+  set(MDEM_GIT_HASH "unknown")
+endif()
+configure_file(include/mdem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/mdem/version.hpp @ONLY)
+
+add_subdirectory(src)
+add_subdirectory(app)
+
+if(MDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

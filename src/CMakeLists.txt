@@ -1,0 +1,20 @@
+# One library per layer; the link lines are the dependency direction:
+# core <- scenario, io, analysis <- app.
+file(GLOB MDEM_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
+add_library(mdem_core STATIC ${MDEM_CORE_SOURCES})
+target_include_directories(mdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(mdem_core PRIVATE mdem_warnings)
+
+file(GLOB MDEM_ANALYSIS_SOURCES CONFIGURE_DEPENDS analysis/*.cpp)
+add_library(mdem_analysis STATIC ${MDEM_ANALYSIS_SOURCES})
+target_link_libraries(mdem_analysis PUBLIC mdem_core PRIVATE mdem_warnings)
+
+file(GLOB MDEM_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
+add_library(mdem_io STATIC ${MDEM_IO_SOURCES})
+target_link_libraries(mdem_io PUBLIC mdem_core PRIVATE mdem_warnings)
+
+file(GLOB MDEM_SCENARIO_SOURCES CONFIGURE_DEPENDS scenario/*.cpp)
+add_library(mdem_scenario STATIC ${MDEM_SCENARIO_SOURCES})
+target_link_libraries(mdem_scenario PUBLIC mdem_core mdem_io tomlplusplus::tomlplusplus
+                      PRIVATE mdem_warnings)
+target_include_directories(mdem_scenario PUBLIC ${CMAKE_BINARY_DIR}/generated)

@@ -1,0 +1,40 @@
+// NeighbourList keeps every pair of disks closer than r_i + r_j + skin, found with a cell
+// list and kept sorted by (i, j). Each pair carries the tangential history of its contact;
+// when the list is rebuilt the history of surviving pairs is carried over by a merge of the
+// two sorted lists. It is rebuilt when a disk has moved more than half the skin.
+#pragma once
+
+#include "core/particle_store.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace mdem {
+
+struct PairContact {
+    std::uint32_t i, j; // storage indices, i < j
+    double s;           // tangential spring force (N); 0 when not touching
+};
+
+class NeighbourList {
+public:
+    explicit NeighbourList(double skin = 0.025) : skin_(skin) {}
+
+    // Rebuilds if needed; returns true if it did.
+    bool update(const ParticleStore &p);
+    void rebuild(const ParticleStore &p);
+
+    std::vector<PairContact> &pairs() { return pairs_; }
+    const std::vector<PairContact> &pairs() const { return pairs_; }
+    double skin() const { return skin_; }
+    std::uint64_t rebuilds() const { return rebuilds_; }
+
+private:
+    double skin_;
+    std::vector<PairContact> pairs_, scratch_;
+    std::vector<double> x_ref_, z_ref_;
+    std::vector<std::uint32_t> cell_start_, cell_items_;
+    std::uint64_t rebuilds_ = 0;
+};
+
+} // namespace mdem

@@ -1,0 +1,40 @@
+// ParticleStore owns the per-disk state as a structure of arrays. Disks are unit-length
+// cylinders: mass m = pi r^2 rho (kg per metre), moment of inertia I = m r^2 / 2. A disk
+// may be fixed (infinite mass, as the grains of a rough floor) or have its rotation locked
+// (infinite inertia). The store knows nothing of contacts, files or scenarios.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace mdem {
+
+struct ParticleStore {
+    // Hot state, SI units: m, m/s, rad, rad/s, N, N m.
+    std::vector<double> x, z, vx, vz, theta, omega;
+    std::vector<double> fx, fz, torque;
+    std::vector<double> r, m, inv_m, inv_i;
+    // Cold state.
+    std::vector<double> x0, z0;       // position when the run started, for displacement
+    std::vector<std::int64_t> id;     // stable global id, independent of the storage index
+    std::vector<std::uint8_t> fixed;  // 1: immobile (rough-floor grain)
+    std::vector<std::uint8_t> active; // 0: fell off the end of the floor, no longer simulated
+
+    std::size_t size() const { return x.size(); }
+
+    // Adds a disk of radius r (m) and density rho (kg/m^3); returns its storage index.
+    std::size_t add(double px, double pz, double radius, double rho, double pvx = 0.0,
+                    double pvz = 0.0, double pomega = 0.0);
+    // Makes disk i immobile: infinite mass and inertia, zero velocity.
+    void fix(std::size_t i);
+    // Locks the rotation of disk i (infinite inertia); translation stays free.
+    void lock_rotation(std::size_t i);
+    // Number of disks that are neither fixed nor deactivated.
+    std::size_t mobile_count() const;
+    // Sets x0, z0 to the current positions.
+    void mark_reference();
+    void reserve(std::size_t n);
+};
+
+} // namespace mdem

@@ -1,0 +1,362 @@
+#include "core/world.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace mdem {
+
+namespace {
+
+// Unit tangent of a contact: the normal n rotated by +90 degrees in the (x, z) plane.
+// Angular velocity omega is positive counter-clockwise (x to the right, z up), so the
+// velocity of a point at offset a n from a centre is omega * a * t.
+struct Frame {
+    double nx, nz, tx, tz;
+};
+inline Frame frame(double nx, double nz) { return {nx, nz, -nz, nx}; }
+
+class StageTimer {
+public:
+    StageTimer(bool on, double &acc) : on_(on), acc_(acc) {
+        if (on_)
+            t0_ = std::chrono::steady_clock::now();
+    }
+    ~StageTimer() {
+        if (on_)
+            acc_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+    }
+    StageTimer(const StageTimer &) = delete;
+    StageTimer &operator=(const StageTimer &) = delete;
+
+private:
+    bool on_;
+    double &acc_;
+    std::chrono::steady_clock::time_point t0_;
+};
+
+} // namespace
+
+World::World(WorldDef def) : def_(std::move(def)), nlist_(def_.skin) {
+    wall_on_ = {def_.box.left, def_.box.right, def_.box.bottom};
+}
+
+double World::wall_position(WallId w) const {
+    switch (w) {
+    case WallId::left:
+        return 0.0;
+    case WallId::right:
+        return def_.box.width;
+    case WallId::bottom:
+        return 0.0;
+    }
+    return 0.0;
+}
+
+void World::initialise() {
+    for (auto &s : wall_s_)
+        s.assign(particles.size(), 0.0);
+    nlist_.rebuild(particles);
+    initialised_ = true;
+}
+
+// The order of a step: the wall schedule first, so that a wall removed at time t exerts no
+// force at t; then the neighbour list, since contacts need current pairs; forces from a
+// clean slate (contacts, then walls, both read the same positions and velocities at t);
+// then one semi-implicit Euler update to t + dt.
+void World::step() {
+    if (!initialised_)
+        throw std::logic_error("World::step called before initialise()");
+    auto &sec = profile_.seconds;
+    {
+        StageTimer t(profiling, sec[0]);
+        apply_wall_schedule();
+    }
+    {
+        StageTimer t(profiling, sec[1]);
+        nlist_.update(particles);
+    }
+    {
+        StageTimer t(profiling, sec[2]);
+        clear_forces();
+    }
+    {
+        StageTimer t(profiling, sec[3]);
+        compute_contacts();
+    }
+    {
+        StageTimer t(profiling, sec[4]);
+        compute_walls();
+    }
+    {
+        StageTimer t(profiling, sec[5]);
+        integrate();
+    }
+    time_ += def_.dt;
+    ++steps_;
+    if ((steps_ & 63U) == 0)
+        deactivate_fallen();
+}
+
+void World::apply_wall_schedule() {
+    // A removal scheduled at time `at` takes effect at the first step that starts at or
+    // after `at` (with a tolerance of half a step against rounding of the clock).
+    for (const auto &r : def_.removals)
+        if (time_ + 0.5 * def_.dt >= r.at)
+            wall_on_[static_cast<std::size_t>(r.wall)] = false;
+}
+
+void World::clear_forces() {
+    auto &p = particles;
+    const std::size_t n = p.size();
+    std::fill(p.fx.begin(), p.fx.end(), 0.0);
+    std::fill(p.fz.begin(), p.fz.end(), 0.0);
+    std::fill(p.torque.begin(), p.torque.end(), 0.0);
+    const double c = def_.viscosity;
+    if (c > 0.0) {
+        for (std::size_t i = 0; i < n; ++i) {
+            p.fx[i] = -c * p.vx[i];
+            p.fz[i] = -c * p.vz[i];
+        }
+    }
+}
+
+void World::compute_contacts() {
+    auto &p = particles;
+    const ContactLaw &law = def_.contact;
+    const double dt = def_.dt;
+    for (auto &pc : nlist_.pairs()) {
+        const std::uint32_t i = pc.i, j = pc.j;
+        const double dx = p.x[j] - p.x[i];
+        const double dz = p.z[j] - p.z[i];
+        const double d2 = dx * dx + dz * dz;
+        const double rs = p.r[i] + p.r[j];
+        if (d2 >= rs * rs || d2 == 0.0) {
+            pc.s = 0.0; // separated: the tangential history is dropped
+            continue;
+        }
+        const double dist = std::sqrt(d2);
+        const Frame f = frame(dx / dist, dz / dist);
+        const double delta = rs - dist; // eq. 2
+        const double rvx = p.vx[j] - p.vx[i];
+        const double rvz = p.vz[j] - p.vz[i];
+        const double vn = rvx * f.nx + rvz * f.nz;
+        const double vt = rvx * f.tx + rvz * f.tz - (p.r[i] * p.omega[i] + p.r[j] * p.omega[j]);
+        const double meff = 1.0 / (p.inv_m[i] + p.inv_m[j]);
+        const ContactLaw::Force cf = law.evaluate(delta, vn, vt, meff, dt, pc.s);
+        // Force on i: -fn n + ft t; on j the opposite. Torques r_i ft and r_j ft.
+        const double fx = -cf.fn * f.nx + cf.ft * f.tx;
+        const double fz = -cf.fn * f.nz + cf.ft * f.tz;
+        p.fx[i] += fx;
+        p.fz[i] += fz;
+        p.fx[j] -= fx;
+        p.fz[j] -= fz;
+        p.torque[i] += p.r[i] * cf.ft;
+        p.torque[j] += p.r[j] * cf.ft;
+    }
+}
+
+void World::compute_walls() {
+    auto &p = particles;
+    const ContactLaw &law = def_.contact;
+    const double dt = def_.dt;
+    const std::size_t n = p.size();
+    const double x_right = def_.box.width;
+    const double floor_end = def_.box.width + def_.box.floor_length;
+    const double top = def_.box.height;
+    for (std::size_t w = 0; w < wall_count; ++w) {
+        if (!wall_on_[w]) {
+            std::fill(wall_s_[w].begin(), wall_s_[w].end(), 0.0);
+            continue;
+        }
+        auto &hist = wall_s_[w];
+        for (std::size_t i = 0; i < n; ++i) {
+            if (p.fixed[i])
+                continue;
+            // n points from the disk centre towards the wall.
+            double gap, nx, nz;
+            switch (static_cast<WallId>(w)) {
+            case WallId::left:
+                gap = p.x[i];
+                nx = -1.0;
+                nz = 0.0;
+                if (p.z[i] > top)
+                    gap = 1e300;
+                break;
+            case WallId::right:
+                gap = x_right - p.x[i];
+                nx = 1.0;
+                nz = 0.0;
+                if (p.z[i] > top)
+                    gap = 1e300;
+                break;
+            default:
+                gap = p.z[i];
+                nx = 0.0;
+                nz = -1.0;
+                if (p.x[i] > floor_end || p.x[i] < 0.0)
+                    gap = 1e300;
+                break;
+            }
+            const double delta = p.r[i] - gap;
+            if (delta <= 0.0 || gap < -p.r[i]) {
+                hist[i] = 0.0;
+                continue;
+            }
+            const Frame f = frame(nx, nz);
+            // The wall is the second body, at rest and infinitely massive.
+            const double vn = -(p.vx[i] * f.nx + p.vz[i] * f.nz);
+            const double vt = -(p.vx[i] * f.tx + p.vz[i] * f.tz) - p.r[i] * p.omega[i];
+            const ContactLaw::Force cf = law.evaluate(delta, vn, vt, p.m[i], dt, hist[i]);
+            p.fx[i] += -cf.fn * f.nx + cf.ft * f.tx;
+            p.fz[i] += -cf.fn * f.nz + cf.ft * f.tz;
+            p.torque[i] += p.r[i] * cf.ft;
+        }
+    }
+}
+
+// Semi-implicit (symplectic) Euler, eq. 13: v(t+dt) = v(t) + dt F(t)/m, then
+// x(t+dt) = x(t) + dt v(t+dt); the same for the rotation.
+void World::integrate() {
+    auto &p = particles;
+    const std::size_t n = p.size();
+    const double dt = def_.dt;
+    const double gx = def_.gx, gz = def_.gz;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (p.fixed[i])
+            continue;
+        p.vx[i] += dt * (p.fx[i] * p.inv_m[i] + gx);
+        p.vz[i] += dt * (p.fz[i] * p.inv_m[i] + gz);
+        p.omega[i] += dt * p.torque[i] * p.inv_i[i];
+        p.x[i] += dt * p.vx[i];
+        p.z[i] += dt * p.vz[i];
+        p.theta[i] += dt * p.omega[i];
+    }
+}
+
+// A disk that has gone past the end of the floor and fallen below it never comes back:
+// it is taken out of the simulation (and counted as lost).
+void World::deactivate_fallen() {
+    auto &p = particles;
+    const double floor_end = def_.box.width + def_.box.floor_length;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.fixed[i] || !p.active[i])
+            continue;
+        if (p.x[i] > floor_end && p.z[i] < -2.0 * p.r[i]) {
+            p.fix(i);
+            p.active[i] = 0;
+            ++lost_;
+        }
+    }
+}
+
+std::size_t World::contact_count() const {
+    const auto &p = particles;
+    std::size_t c = 0;
+    for (const auto &pc : nlist_.pairs()) {
+        const double dx = p.x[pc.j] - p.x[pc.i];
+        const double dz = p.z[pc.j] - p.z[pc.i];
+        const double rs = p.r[pc.i] + p.r[pc.j];
+        c += (dx * dx + dz * dz < rs * rs) ? 1U : 0U;
+    }
+    const double floor_end = def_.box.width + def_.box.floor_length;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.fixed[i])
+            continue;
+        c += (wall_on_[0] && p.x[i] < p.r[i] && p.z[i] <= def_.box.height) ? 1U : 0U;
+        c += (wall_on_[1] && def_.box.width - p.x[i] < p.r[i] && p.x[i] < def_.box.width &&
+              p.z[i] <= def_.box.height)
+                 ? 1U
+                 : 0U;
+        c += (wall_on_[2] && p.z[i] < p.r[i] && p.z[i] > 0.0 && p.x[i] >= 0.0 &&
+              p.x[i] <= floor_end)
+                 ? 1U
+                 : 0U;
+    }
+    return c;
+}
+
+double World::kinetic_energy() const {
+    const auto &p = particles;
+    double e = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.fixed[i])
+            continue;
+        e += 0.5 * p.m[i] * (p.vx[i] * p.vx[i] + p.vz[i] * p.vz[i]);
+        e += 0.25 * p.m[i] * p.r[i] * p.r[i] * p.omega[i] * p.omega[i];
+    }
+    return e;
+}
+
+double World::max_speed() const {
+    const auto &p = particles;
+    double v2 = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (!p.fixed[i])
+            v2 = std::max(v2, p.vx[i] * p.vx[i] + p.vz[i] * p.vz[i]);
+    return std::sqrt(v2);
+}
+
+double stable_dt_damped_oscillator(double w2, double gamma) {
+    if (w2 <= 0.0)
+        return std::numeric_limits<double>::infinity();
+    return 2.0 * (std::sqrt(gamma * gamma + w2) - gamma) / w2;
+}
+
+StabilityLimit stability_limit(const World &world, double gap) {
+    const auto &p = world.particles;
+    const std::size_t n = p.size();
+    const ContactLaw &law = world.def().contact;
+    // Gershgorin bound on the mass-normalised stiffness and damping matrices: a spring k
+    // between disks i and j contributes k (1/m_i + 1/sqrt(m_i m_j)) to disk i's row.
+    // The tangential spring acts at the rim, where a disk's compliance is 3/m (1/m + r^2/I),
+    // so a contact counts max(kn, 3 ks).
+    const double k_contact = std::max(law.kn, 3.0 * law.ks);
+    const double sqrt_k = std::sqrt(k_contact);
+    std::vector<double> w2(n, 0.0), gam(n, 0.0);
+    std::vector<std::size_t> cnt(n, 0);
+    auto add = [&](std::size_t i, double inv_mi, double inv_mj) {
+        const double row = inv_mi + std::sqrt(inv_mi * inv_mj);
+        const double meff = 1.0 / (inv_mi + inv_mj);
+        w2[i] += k_contact * row;
+        gam[i] += 0.5 * 2.0 * law.zeta * sqrt_k * std::sqrt(meff) * row;
+        ++cnt[i];
+    };
+    for (const auto &pc : world.neighbours().pairs()) {
+        const double dx = p.x[pc.j] - p.x[pc.i];
+        const double dz = p.z[pc.j] - p.z[pc.i];
+        const double rs = (p.r[pc.i] + p.r[pc.j]) * (1.0 + gap);
+        if (dx * dx + dz * dz > rs * rs)
+            continue;
+        if (!p.fixed[pc.i])
+            add(pc.i, p.inv_m[pc.i], p.inv_m[pc.j]);
+        if (!p.fixed[pc.j])
+            add(pc.j, p.inv_m[pc.j], p.inv_m[pc.i]);
+    }
+    StabilityLimit out;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (p.fixed[i] || !p.active[i])
+            continue;
+        const double g = 1.0 + gap;
+        std::size_t walls = 0;
+        if (world.wall_active(WallId::left) && p.x[i] < p.r[i] * g)
+            ++walls;
+        if (world.wall_active(WallId::right) && world.def().box.width - p.x[i] < p.r[i] * g)
+            ++walls;
+        if (world.wall_active(WallId::bottom) && p.z[i] < p.r[i] * g)
+            ++walls;
+        walls = std::max<std::size_t>(walls, 1);
+        for (std::size_t k = 0; k < walls; ++k)
+            add(i, p.inv_m[i], 0.0);
+        const double h = stable_dt_damped_oscillator(w2[i], gam[i]);
+        if (h < out.dt) {
+            out.dt = h;
+            out.disk = i;
+            out.springs = cnt[i];
+        }
+    }
+    return out;
+}
+
+} // namespace mdem

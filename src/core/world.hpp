@@ -1,0 +1,119 @@
+// World owns a simulation in progress: the disks, the walls, the contact list with its
+// tangential history, the clock. step() advances it by one fixed time step. The world never
+// opens a file or prints: callers read its state and write what they need.
+#pragma once
+
+#include "core/contact_law.hpp"
+#include "core/neighbour_list.hpp"
+#include "core/particle_store.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace mdem {
+
+enum class WallId : std::uint8_t { left = 0, right = 1, bottom = 2 };
+constexpr std::size_t wall_count = 3;
+
+// The box: the left wall at x = 0, the right wall at x = width, the bottom (floor) at z = 0
+// from x = 0 to x = width + floor_length. Walls are infinitely massive.
+struct BoxDef {
+    double width = 10.0;         // m
+    double floor_length = 20.0;  // m beyond the right wall
+    bool left = true, right = true, bottom = true;
+    double height = 1.0e9;       // m: the side walls reach this high
+};
+
+struct WallRemoval {
+    WallId wall = WallId::right;
+    double at = 0.0; // s
+};
+
+struct WorldDef {
+    double dt = 2.5e-4;              // s
+    double gx = 0.0, gz = -9.81;     // m/s^2
+    ContactLaw contact;              // primary structure
+    double viscosity = 0.0;          // N s/m per metre: global dashpot on each disk's velocity
+    double skin = 0.025;             // m: neighbour-list skin
+    BoxDef box;
+    std::vector<WallRemoval> removals;
+};
+
+// Seconds spent in each stage of step(), summed over the run.
+struct StageProfile {
+    static constexpr std::size_t count = 6;
+    static constexpr std::array<const char *, count> names = {
+        "walls_schedule", "neighbours", "clear_forces", "contacts", "walls", "integrate"};
+    std::array<double, count> seconds{};
+};
+
+class World {
+public:
+    explicit World(WorldDef def);
+
+    ParticleStore particles;
+
+    // Must be called once after the disks are in place and before the first step.
+    void initialise();
+    void step();
+
+    double time() const { return time_; }
+    std::uint64_t steps() const { return steps_; }
+    const WorldDef &def() const { return def_; }
+    bool wall_active(WallId w) const { return wall_on_[static_cast<std::size_t>(w)]; }
+    void set_wall_active(WallId w, bool on) { wall_on_[static_cast<std::size_t>(w)] = on; }
+    double wall_position(WallId w) const;
+
+    // Number of disk-disk and disk-wall pairs with positive overlap after the last step.
+    std::size_t contact_count() const;
+    double kinetic_energy() const; // J per metre, translation and rotation, mobile disks
+    double max_speed() const;      // m/s, mobile disks
+    std::size_t lost_count() const { return lost_; }
+
+    const NeighbourList &neighbours() const { return nlist_; }
+
+    bool profiling = false;
+    const StageProfile &profile() const { return profile_; }
+
+private:
+    void apply_wall_schedule();
+    void clear_forces();
+    void compute_contacts();
+    void compute_walls();
+    void integrate();
+    void deactivate_fallen();
+
+    WorldDef def_;
+    NeighbourList nlist_;
+    std::array<bool, wall_count> wall_on_{};
+    // Tangential spring force of each disk against each wall (N), the wall contact history.
+    std::array<std::vector<double>, wall_count> wall_s_;
+    double time_ = 0.0;
+    std::uint64_t steps_ = 0;
+    std::size_t lost_ = 0;
+    bool initialised_ = false;
+    StageProfile profile_;
+};
+
+// Stability of the explicit scheme for a disk: the largest dt for which semi-implicit Euler
+// stays bounded on the disk's own springs and dashpots (see docs/physics.md).
+struct StabilityLimit {
+    double dt = std::numeric_limits<double>::infinity(); // s
+    std::size_t disk = 0;                                // storage index of the limiting disk
+    std::size_t springs = 0;                             // its contacts counted
+};
+
+// Largest stable dt for a damped oscillator x'' + 2 gamma x' + w2 x = 0 under semi-implicit
+// Euler: dt < 2 (sqrt(gamma^2 + w2) - gamma) / w2.
+double stable_dt_damped_oscillator(double w2, double gamma);
+
+// The limit over all mobile disks of the world in its current state: every pair closer than
+// contact (plus a relative gap `gap`), every wall it touches, and at least one contact with
+// an immovable body per disk, since every disk lands on something.
+StabilityLimit stability_limit(const World &world, double gap = 1.0e-3);
+
+} // namespace mdem

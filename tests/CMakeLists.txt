@@ -1,0 +1,16 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One function adds a GoogleTest executable from the sources of one folder.
+function(mdem_add_gtest name)
+  file(GLOB sources CONFIGURE_DEPENDS ${ARGN})
+  add_executable(${name} ${sources})
+  target_link_libraries(${name} PRIVATE mdem_scenario mdem_io mdem_analysis mdem_core
+                        GTest::gtest_main mdem_warnings)
+  target_compile_definitions(${name} PRIVATE MDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+mdem_add_gtest(mdem_unit_tests unit/*.cpp)
+mdem_add_gtest(mdem_physics_tests physics/*.cpp)
+add_subdirectory(cli)
