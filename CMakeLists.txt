@@ -16,11 +16,17 @@ option(MDEM_BUILD_TESTS "Build the test suite" ${PROJECT_IS_TOP_LEVEL})
 add_library(mdem_warnings INTERFACE)
 target_compile_options(mdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                                -Werror)
+# GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string at -O2/-O3
+# (GCC bug 105329); they are not in our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(mdem_warnings INTERFACE -Wno-restrict)
+endif()
 # Reproducible floating point: no fused multiply-add contraction.
 add_compile_options(-ffp-contract=off)
 
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
 
 execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                 OUTPUT_VARIABLE MDEM_GIT_HASH OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

@@ -8,7 +8,7 @@
 namespace mdem {
 
 struct Assembly {
-    std::vector<double> x, z, r;      // m
+    std::vector<double> x, z, r;       // m
     std::vector<double> vx, vz, omega; // m/s, rad/s; same length as x
 
     std::size_t size() const { return x.size(); }

@@ -21,10 +21,10 @@ double restitution_for_damping_ratio(double zeta);
 double damping_ratio_unclamped(double e);
 
 struct ContactLaw {
-    double kn = 6.0e6;   // normal spring, N/m (per metre of cylinder length)
-    double ks = 1.5e6;   // tangential spring, N/m
-    double mu = 0.0;     // Coulomb friction coefficient tan(phi)
-    double zeta = 0.0;   // damping ratio of both dashpots
+    double kn = 6.0e6;                   // normal spring, N/m (per metre of cylinder length)
+    double ks = 1.5e6;                   // tangential spring, N/m
+    double mu = 0.0;                     // Coulomb friction coefficient tan(phi)
+    double zeta = 0.0;                   // damping ratio of both dashpots
     double sqrt_kn = 0.0, sqrt_ks = 0.0; // derived once
 
     static ContactLaw make(double kn, double ks, double friction_deg, double restitution);

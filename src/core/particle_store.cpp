@@ -54,8 +54,8 @@ void ParticleStore::mark_reference() {
 }
 
 void ParticleStore::reserve(std::size_t n) {
-    for (auto *v : {&x, &z, &vx, &vz, &theta, &omega, &fx, &fz, &torque, &r, &m, &inv_m, &inv_i,
-                    &x0, &z0})
+    for (auto *v :
+         {&x, &z, &vx, &vz, &theta, &omega, &fx, &fz, &torque, &r, &m, &inv_m, &inv_i, &x0, &z0})
         v->reserve(n);
     id.reserve(n);
     fixed.reserve(n);

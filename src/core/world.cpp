@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace mdem {
@@ -15,7 +16,9 @@ namespace {
 struct Frame {
     double nx, nz, tx, tz;
 };
-inline Frame frame(double nx, double nz) { return {nx, nz, -nz, nx}; }
+inline Frame frame(double nx, double nz) {
+    return {nx, nz, -nz, nx};
+}
 
 class StageTimer {
 public:
@@ -93,8 +96,8 @@ void World::step() {
         StageTimer t(profiling, sec[5]);
         integrate();
     }
-    time_ += def_.dt;
     ++steps_;
+    time_ = static_cast<double>(steps_) * def_.dt; // no accumulated rounding
     if ((steps_ & 63U) == 0)
         deactivate_fallen();
 }
@@ -269,10 +272,10 @@ std::size_t World::contact_count() const {
               p.z[i] <= def_.box.height)
                  ? 1U
                  : 0U;
-        c += (wall_on_[2] && p.z[i] < p.r[i] && p.z[i] > 0.0 && p.x[i] >= 0.0 &&
-              p.x[i] <= floor_end)
-                 ? 1U
-                 : 0U;
+        c +=
+            (wall_on_[2] && p.z[i] < p.r[i] && p.z[i] > 0.0 && p.x[i] >= 0.0 && p.x[i] <= floor_end)
+                ? 1U
+                : 0U;
     }
     return c;
 }
@@ -304,25 +307,37 @@ double stable_dt_damped_oscillator(double w2, double gamma) {
     return 2.0 * (std::sqrt(gamma * gamma + w2) - gamma) / w2;
 }
 
-StabilityLimit stability_limit(const World &world, double gap) {
-    const auto &p = world.particles;
-    const std::size_t n = p.size();
-    const ContactLaw &law = world.def().contact;
+void SpringRow::add(const ContactLaw &law, double inv_mi, double inv_mj) {
     // Gershgorin bound on the mass-normalised stiffness and damping matrices: a spring k
     // between disks i and j contributes k (1/m_i + 1/sqrt(m_i m_j)) to disk i's row.
     // The tangential spring acts at the rim, where a disk's compliance is 3/m (1/m + r^2/I),
     // so a contact counts max(kn, 3 ks).
-    const double k_contact = std::max(law.kn, 3.0 * law.ks);
-    const double sqrt_k = std::sqrt(k_contact);
-    std::vector<double> w2(n, 0.0), gam(n, 0.0);
-    std::vector<std::size_t> cnt(n, 0);
-    auto add = [&](std::size_t i, double inv_mi, double inv_mj) {
-        const double row = inv_mi + std::sqrt(inv_mi * inv_mj);
-        const double meff = 1.0 / (inv_mi + inv_mj);
-        w2[i] += k_contact * row;
-        gam[i] += 0.5 * 2.0 * law.zeta * sqrt_k * std::sqrt(meff) * row;
-        ++cnt[i];
-    };
+    const double k = std::max(law.kn, 3.0 * law.ks);
+    const double row = inv_mi + std::sqrt(inv_mi * inv_mj);
+    const double meff = 1.0 / (inv_mi + inv_mj);
+    w2 += k * row;
+    gamma += law.zeta * std::sqrt(k * meff) * row; // c = 2 zeta sqrt(k m*), gamma = c row / 2
+    ++springs;
+}
+
+double SpringRow::stable_dt() const {
+    return stable_dt_damped_oscillator(w2, gamma);
+}
+
+double stable_dt_estimate(const ContactLaw &law, double radius, double density,
+                          std::size_t neighbours) {
+    const double inv_m = 1.0 / (std::numbers::pi * radius * radius * density);
+    SpringRow row;
+    for (std::size_t k = 0; k < neighbours; ++k)
+        row.add(law, inv_m, inv_m);
+    return row.stable_dt();
+}
+
+StabilityLimit stability_limit(const World &world, double gap) {
+    const auto &p = world.particles;
+    const std::size_t n = p.size();
+    const ContactLaw &law = world.def().contact;
+    std::vector<SpringRow> rows(n);
     for (const auto &pc : world.neighbours().pairs()) {
         const double dx = p.x[pc.j] - p.x[pc.i];
         const double dz = p.z[pc.j] - p.z[pc.i];
@@ -330,9 +345,9 @@ StabilityLimit stability_limit(const World &world, double gap) {
         if (dx * dx + dz * dz > rs * rs)
             continue;
         if (!p.fixed[pc.i])
-            add(pc.i, p.inv_m[pc.i], p.inv_m[pc.j]);
+            rows[pc.i].add(law, p.inv_m[pc.i], p.inv_m[pc.j]);
         if (!p.fixed[pc.j])
-            add(pc.j, p.inv_m[pc.j], p.inv_m[pc.i]);
+            rows[pc.j].add(law, p.inv_m[pc.j], p.inv_m[pc.i]);
     }
     StabilityLimit out;
     for (std::size_t i = 0; i < n; ++i) {
@@ -347,13 +362,14 @@ StabilityLimit stability_limit(const World &world, double gap) {
         if (world.wall_active(WallId::bottom) && p.z[i] < p.r[i] * g)
             ++walls;
         walls = std::max<std::size_t>(walls, 1);
+        const std::size_t contacts = rows[i].springs;
         for (std::size_t k = 0; k < walls; ++k)
-            add(i, p.inv_m[i], 0.0);
-        const double h = stable_dt_damped_oscillator(w2[i], gam[i]);
+            rows[i].add(law, p.inv_m[i], 0.0);
+        const double h = rows[i].stable_dt();
         if (h < out.dt) {
             out.dt = h;
             out.disk = i;
-            out.springs = cnt[i];
+            out.springs = contacts + walls;
         }
     }
     return out;

@@ -22,10 +22,10 @@ constexpr std::size_t wall_count = 3;
 // The box: the left wall at x = 0, the right wall at x = width, the bottom (floor) at z = 0
 // from x = 0 to x = width + floor_length. Walls are infinitely massive.
 struct BoxDef {
-    double width = 10.0;         // m
-    double floor_length = 20.0;  // m beyond the right wall
+    double width = 10.0;        // m
+    double floor_length = 20.0; // m beyond the right wall
     bool left = true, right = true, bottom = true;
-    double height = 1.0e9;       // m: the side walls reach this high
+    double height = 1.0e9; // m: the side walls reach this high
 };
 
 struct WallRemoval {
@@ -34,11 +34,11 @@ struct WallRemoval {
 };
 
 struct WorldDef {
-    double dt = 2.5e-4;              // s
-    double gx = 0.0, gz = -9.81;     // m/s^2
-    ContactLaw contact;              // primary structure
-    double viscosity = 0.0;          // N s/m per metre: global dashpot on each disk's velocity
-    double skin = 0.025;             // m: neighbour-list skin
+    double dt = 2.0e-4;          // s
+    double gx = 0.0, gz = -9.81; // m/s^2
+    ContactLaw contact;          // primary structure
+    double viscosity = 0.0;      // N s/m per metre: global dashpot on each disk's velocity
+    double skin = 0.025;         // m: neighbour-list skin
     BoxDef box;
     std::vector<WallRemoval> removals;
 };
@@ -110,6 +110,21 @@ struct StabilityLimit {
 // Largest stable dt for a damped oscillator x'' + 2 gamma x' + w2 x = 0 under semi-implicit
 // Euler: dt < 2 (sqrt(gamma^2 + w2) - gamma) / w2.
 double stable_dt_damped_oscillator(double w2, double gamma);
+
+// One disk's row of the mass-normalised stiffness and damping matrices, bounded by
+// Gershgorin's theorem: the squared frequency w2 and damping rate gamma it can reach.
+struct SpringRow {
+    double w2 = 0.0, gamma = 0.0;
+    std::size_t springs = 0;
+    // A contact between a disk of inverse mass inv_mi and a body of inv_mj (0: a wall).
+    void add(const ContactLaw &law, double inv_mi, double inv_mj);
+    double stable_dt() const;
+};
+
+// The limit for a disk of `radius` held by `neighbours` contacts with disks of its own size:
+// the estimate used before a packing exists (gravity deposition).
+double stable_dt_estimate(const ContactLaw &law, double radius, double density,
+                          std::size_t neighbours);
 
 // The limit over all mobile disks of the world in its current state: every pair closer than
 // contact (plus a relative gap `gap`), every wall it touches, and at least one contact with

@@ -9,17 +9,17 @@
 namespace mdem {
 
 struct RunSpec {
-    double dt = 2.5e-4;      // s (Table 1 says 1e-3, beyond the stability limit: docs/physics.md)
-    double duration = 4.0;   // s
-    double gravity = 9.81;   // m/s^2, downwards (-z)
-    double skin = 0.025;     // m, neighbour-list skin
+    double dt = 2.0e-4;    // s (Table 1 says 1e-3, beyond the stability limit: docs/physics.md)
+    double duration = 4.0; // s
+    double gravity = 9.81; // m/s^2, downwards (-z)
+    double skin = 0.025;   // m, neighbour-list skin
 };
 
 struct RadiusSpec {
-    double mean = 0.10;  // m
-    double std = 0.015;  // m (Table 1's sigma 0.15 read as coefficient of variation)
-    double min = 0.05;   // m
-    double max = 0.15;   // m
+    double mean = 0.10; // m
+    double std = 0.015; // m (Table 1's sigma 0.15 read as coefficient of variation)
+    double min = 0.05;  // m
+    double max = 0.15;  // m
 };
 
 struct PackingSpec {
@@ -29,20 +29,20 @@ struct PackingSpec {
     double height = 3.0;            // m
     std::int64_t count = 0;         // > 0: fix the number of disks instead of the height
     RadiusSpec radius;
-    double density = 2000.0;        // kg/m^3
+    double density = 2000.0; // kg/m^3
     std::int64_t seed = 1;
-    double spacing = 0.0;           // m, lattice spacing for square/hex; 0 = 2 * radius.mean
-    double rest_speed = 0.005;      // m/s: settled when no disk is faster
-    double settle_time = 30.0;      // s: longest settling allowed before giving up
+    double spacing = 0.0;      // m, lattice spacing for square/hex; 0 = 2 * radius.mean
+    double rest_speed = 0.005; // m/s: settled when no disk is faster
+    double settle_time = 30.0; // s: longest settling allowed before giving up
 };
 
 struct BoxSpec {
     bool left = true, right = true, bottom = true;
-    double floor_length = 20.0;     // m beyond the right wall
-    std::string floor = "flat";     // flat | rough
+    double floor_length = 20.0;      // m beyond the right wall
+    std::string floor = "flat";      // flat | rough
     double floor_grain_radius = 0.0; // m, rough floor; 0 = radius.mean
-    std::string remove = "right";   // none | left | right
-    double remove_at = 0.0;         // s
+    std::string remove = "right";    // none | left | right
+    double remove_at = 0.0;          // s
 };
 
 struct ContactSpec {
@@ -54,8 +54,8 @@ struct ContactSpec {
 };
 
 struct OutputSpec {
-    std::string dir;              // empty: runs/<scenario name>
-    double every = 0.1;           // s between VTK snapshots; 0 = none
+    std::string dir;                // empty: runs/<scenario name>
+    double every = 0.1;             // s between VTK snapshots; 0 = none
     double timeseries_every = 0.01; // s between rows of timeseries.csv
     bool vtk = true;
     bool timeseries = true;
@@ -63,8 +63,8 @@ struct OutputSpec {
 };
 
 struct Scenario {
-    std::string path;  // the file it was read from ("" when built in code)
-    std::string name;  // file stem
+    std::string path; // the file it was read from ("" when built in code)
+    std::string name; // file stem
     RunSpec run;
     PackingSpec packing;
     BoxSpec box;

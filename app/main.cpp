@@ -1,0 +1,54 @@
+// The mdem command line: parses options with CLI11 and hands them to the commands.
+#include "mdem/version.hpp"
+#include "run_driver.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+int main(int argc, char **argv) {
+    CLI::App cli{"mdem: Modified Distinct Element Method for the collapse of cliffs, banks and "
+                 "slopes.\n"
+                 "Disks with frictional contacts, run from a TOML scenario file.\n\n"
+                 "  mdem pack examples/cliff_packing.toml -o cliff.csv   make a packing once\n"
+                 "  mdem run examples/cliff_conventional.toml            run a scenario\n"
+                 "  mdem run cliff.toml --set contact.friction_deg=20 --set run.duration=2\n\n"
+                 "The scenario keys are listed in docs/scenario.md.",
+                 "mdem"};
+    cli.set_version_flag("--version",
+                         std::string("mdem ") + mdem::version + " (" + mdem::git_hash + ")");
+    cli.require_subcommand(1);
+
+    mdem::app::RunOptions run;
+    auto *run_cmd = cli.add_subcommand("run", "Run a scenario and write its results directory");
+    run_cmd->add_option("scenario", run.scenario, "Scenario file (TOML)")->required();
+    run_cmd->add_option("-o,--out", run.out_dir,
+                        "Results directory (default: output.dir, else runs/<scenario name>)");
+    run_cmd->add_option("--set", run.sets,
+                        "Override a scenario key, e.g. --set contact.friction_deg=20 "
+                        "(repeatable)");
+    run_cmd->add_flag("--force", run.force, "Run even if run.dt is above the stability limit");
+    run_cmd->add_flag("--overwrite", run.overwrite, "Replace an existing results directory");
+    run_cmd->add_flag("--profile", run.profile, "Print the time spent in each stage of a step");
+    run_cmd->add_flag("-q,--quiet", run.quiet, "Print nothing but warnings and errors");
+
+    mdem::app::PackOptions pack;
+    auto *pack_cmd = cli.add_subcommand(
+        "pack", "Build the scenario's packing (deposit and settle) and save it as CSV");
+    pack_cmd->add_option("scenario", pack.scenario, "Scenario file (TOML)")->required();
+    pack_cmd->add_option("-o,--out", pack.out_file, "Assembly CSV to write (x,z,r,vx,vz,omega)")
+        ->required();
+    pack_cmd->add_option("--set", pack.sets, "Override a scenario key (repeatable)");
+    pack_cmd->add_flag("--overwrite", pack.overwrite, "Replace an existing file");
+    pack_cmd->add_flag("-q,--quiet", pack.quiet, "Print nothing but errors");
+
+    try {
+        cli.parse(argc, argv);
+    } catch (const CLI::ParseError &e) {
+        const int code = cli.exit(e);
+        return code == 0 ? 0 : 2;
+    }
+    if (run_cmd->parsed())
+        return mdem::app::run_command(run);
+    return mdem::app::pack_command(pack);
+}

@@ -1,0 +1,34 @@
+// The `mdem run` and `mdem pack` commands: load and check a scenario, build its world, step
+// it to the end, and write the run directory (scenario.toml, summary.json, timeseries.csv,
+// VTK snapshots with their .pvd, final.csv). Everything that can be refused is refused
+// before the first file is written.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace mdem::app {
+
+struct RunOptions {
+    std::string scenario;
+    std::string out_dir;           // empty: output.dir, else runs/<name>
+    std::vector<std::string> sets; // --set key=value
+    bool force = false;            // run above the stability limit
+    bool overwrite = false;        // replace an existing run directory
+    bool profile = false;          // print the time spent in each stage
+    bool quiet = false;
+};
+
+struct PackOptions {
+    std::string scenario;
+    std::string out_file;
+    std::vector<std::string> sets;
+    bool overwrite = false;
+    bool quiet = false;
+};
+
+// Exit codes: 0 done; 1 failed while running (I/O error); 2 bad input (nothing written).
+int run_command(const RunOptions &opt);
+int pack_command(const PackOptions &opt);
+
+} // namespace mdem::app

@@ -1,0 +1,286 @@
+#include "scenario/builder.hpp"
+
+#include "io/assembly_csv.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+namespace mdem {
+
+namespace {
+
+std::string where(const Scenario &s) {
+    return s.path.empty() ? std::string("scenario") : s.path;
+}
+
+std::string fmt(double v) {
+    std::ostringstream o;
+    o.precision(6);
+    o << v;
+    return o.str();
+}
+
+// Standard normal deviates by the Box-Muller transform on a uniform (0, 1) stream.
+class Normal {
+public:
+    explicit Normal(std::uint64_t seed) : gen_(seed) {}
+    double operator()() {
+        if (has_spare_) {
+            has_spare_ = false;
+            return spare_;
+        }
+        double u1 = 0.0;
+        while (u1 <= 0.0)
+            u1 = uniform();
+        const double u2 = uniform();
+        const double mag = std::sqrt(-2.0 * std::log(u1));
+        spare_ = mag * std::sin(2.0 * std::numbers::pi * u2);
+        has_spare_ = true;
+        return mag * std::cos(2.0 * std::numbers::pi * u2);
+    }
+    double uniform() { return static_cast<double>(gen_() >> 11) * 0x1.0p-53; }
+
+private:
+    std::mt19937_64 gen_;
+    double spare_ = 0.0;
+    bool has_spare_ = false;
+};
+
+double rough_grain_radius(const Scenario &s) {
+    return s.box.floor_grain_radius > 0.0 ? s.box.floor_grain_radius : s.packing.radius.mean;
+}
+
+// Height of the surface the packing rests on: the floor, or the tops of the rough grains.
+double base_level(const Scenario &s) {
+    return s.box.floor == "rough" ? rough_grain_radius(s) : 0.0;
+}
+
+void add_rough_floor(const Scenario &s, World &w) {
+    const double rf = rough_grain_radius(s);
+    const double end = s.packing.width + s.box.floor_length;
+    for (double x = rf; x <= end + 1e-12; x += 2.0 * rf) {
+        const std::size_t i = w.particles.add(x, 0.0, rf, s.packing.density);
+        w.particles.fix(i);
+    }
+}
+
+Assembly lattice(const Scenario &s, bool hex) {
+    const PackingSpec &p = s.packing;
+    const double r = p.radius.mean;
+    const double a = p.spacing > 0.0 ? p.spacing : 2.0 * r;
+    const double dz = hex ? a * std::sqrt(3.0) / 2.0 : a;
+    const double z0 = base_level(s) + r;
+    const auto limit = p.count > 0 ? static_cast<std::size_t>(p.count) : SIZE_MAX;
+    Assembly out;
+    for (int row = 0;; ++row) {
+        const double z = z0 + row * dz;
+        if (p.count == 0 && z + r > p.height + 1e-12)
+            break;
+        const double shift = (hex && row % 2 == 1) ? 0.5 * a : 0.0;
+        std::size_t in_row = 0;
+        for (double x = r + shift; x + r <= p.width + 1e-12; x += a) {
+            if (out.size() == limit)
+                return out;
+            out.add(x, z, r);
+            ++in_row;
+        }
+        if (in_row == 0)
+            throw BuildError(where(s) + ": packing.width: " + fmt(p.width) +
+                             " m holds no disk of radius " + fmt(r) + " m");
+    }
+    if (out.size() == 0)
+        throw BuildError(where(s) + ": packing.height: " + fmt(p.height) +
+                         " m holds no disk of radius " + fmt(r) + " m");
+    return out;
+}
+
+// Runs the world until no disk moves faster than rest_speed (checked every 0.05 s, after
+// at least 0.2 s); throws if settle_time passes first.
+void settle(const Scenario &s, World &w, const BuildProgress &progress, const char *stage) {
+    const auto check_every = static_cast<std::uint64_t>(std::max(1.0, 0.05 / s.run.dt));
+    const double t_end = w.time() + s.packing.settle_time;
+    const double t_min = w.time() + 0.2;
+    while (true) {
+        for (std::uint64_t k = 0; k < check_every; ++k)
+            w.step();
+        const double v = w.max_speed();
+        if (progress)
+            progress(w.time(), v);
+        if (w.time() >= t_min && v < s.packing.rest_speed)
+            return;
+        if (w.time() >= t_end)
+            throw BuildError(where(s) + ": packing.settle_time: the " + stage +
+                             " did not come to rest within " + fmt(s.packing.settle_time) +
+                             " s (largest speed " + fmt(v) + " m/s, packing.rest_speed " +
+                             fmt(s.packing.rest_speed) + " m/s)");
+    }
+}
+
+Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bool force) {
+    const PackingSpec &p = s.packing;
+    const RadiusSpec &rs = p.radius;
+    // No packing exists yet to measure: bound the step by the smallest disk held by six of
+    // its own size, the most a disk among equal ones can touch.
+    const double estimate = stable_dt_estimate(
+        ContactLaw::make(s.contact.kn, s.contact.ks, s.contact.friction_deg, s.contact.restitution),
+        rs.min, p.density, 6);
+    if (s.run.dt > estimate && !force)
+        throw BuildError(where(s) + ": run.dt: " + fmt(s.run.dt) +
+                         " s is above the stability limit of the gravity deposition, " +
+                         fmt(estimate) + " s (a disk of packing.radius.min " + fmt(rs.min) +
+                         " m held by six of its size); use a smaller run.dt, or --force");
+    // Without a fixed count, deposit more disks than the height needs (a packing fraction of
+    // 0.9 over the region), then trim everything whose centre is above the height.
+    const double mean_r2 = rs.mean * rs.mean + rs.std * rs.std;
+    const std::size_t n =
+        p.count > 0 ? static_cast<std::size_t>(p.count)
+                    : static_cast<std::size_t>(
+                          std::ceil(0.9 * p.width * p.height / (std::numbers::pi * mean_r2)));
+    const auto seed = static_cast<std::uint64_t>(p.seed);
+    const std::vector<double> radii = sample_radii(rs, n, seed);
+    Normal rng(seed ^ 0x9e3779b97f4a7c15ULL);
+
+    Scenario deposit = s;
+    deposit.box.left = deposit.box.right = deposit.box.bottom = true;
+    deposit.box.remove = "none";
+    WorldDef def = world_def(deposit);
+    World w(def);
+    if (s.box.floor == "rough")
+        add_rough_floor(s, w);
+    // Disks start on a loose grid, one per cell of 2.1 r_max, with a random offset inside it.
+    const double cell = 2.1 * rs.max;
+    const auto cols = static_cast<std::size_t>(std::floor(p.width / cell));
+    if (cols == 0)
+        throw BuildError(where(s) + ": packing.width: " + fmt(p.width) +
+                         " m is narrower than the largest disk (packing.radius.max " + fmt(rs.max) +
+                         " m)");
+    const double z0 = base_level(s) + 0.5 * cell;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double r = radii[k];
+        const double cx = (static_cast<double>(k % cols) + 0.5) * cell;
+        const double cz = z0 + static_cast<double>(k / cols) * cell;
+        const double play = 0.5 * cell - r;
+        const double x = cx + play * (2.0 * rng.uniform() - 1.0);
+        w.particles.add(x, cz, r, p.density);
+    }
+    w.initialise();
+    settle(deposit, w, progress, "deposited packing");
+
+    Assembly out;
+    const auto &ps = w.particles;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.fixed[i])
+            continue;
+        if (p.count == 0 && ps.z[i] > p.height)
+            continue;
+        out.add(ps.x[i], ps.z[i], ps.r[i]);
+    }
+    if (p.count == 0) {
+        // Trimmed: let the new top settle once more.
+        World again(def);
+        if (s.box.floor == "rough")
+            add_rough_floor(s, again);
+        for (std::size_t i = 0; i < out.size(); ++i)
+            again.particles.add(out.x[i], out.z[i], out.r[i], p.density);
+        again.initialise();
+        settle(deposit, again, progress, "trimmed packing");
+        out = Assembly{};
+        for (std::size_t i = 0; i < again.particles.size(); ++i)
+            if (!again.particles.fixed[i])
+                out.add(again.particles.x[i], again.particles.z[i], again.particles.r[i]);
+    }
+    return out;
+}
+
+Assembly from_file(const Scenario &s) {
+    Assembly a = read_assembly_csv(s.packing.file);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        // Disks at rest press into the walls by their contact overlap: allow 5 % of r.
+        const double tol = 0.05 * a.r[i];
+        const bool outside = a.x[i] - a.r[i] < -tol ||
+                             (s.box.right && a.x[i] + a.r[i] > s.packing.width + tol) ||
+                             a.z[i] - a.r[i] < -tol;
+        if (outside)
+            throw BuildError(s.packing.file + ": disk " + std::to_string(i + 1) + " at (" +
+                             fmt(a.x[i]) + ", " + fmt(a.z[i]) +
+                             ") lies outside the box (packing.width " + fmt(s.packing.width) +
+                             " m, floor at z = 0)");
+    }
+    return a;
+}
+
+} // namespace
+
+std::vector<double> sample_radii(const RadiusSpec &spec, std::size_t n, std::uint64_t seed) {
+    Normal rng(seed);
+    std::vector<double> out;
+    out.reserve(n);
+    while (out.size() < n) {
+        const double r = spec.mean + spec.std * rng();
+        if (r >= spec.min && r <= spec.max)
+            out.push_back(r);
+    }
+    return out;
+}
+
+WorldDef world_def(const Scenario &s) {
+    WorldDef d;
+    d.dt = s.run.dt;
+    d.gx = 0.0;
+    d.gz = -s.run.gravity;
+    d.contact =
+        ContactLaw::make(s.contact.kn, s.contact.ks, s.contact.friction_deg, s.contact.restitution);
+    d.viscosity = s.contact.viscosity;
+    d.skin = s.run.skin;
+    d.box.width = s.packing.width;
+    d.box.floor_length = s.box.floor_length;
+    d.box.left = s.box.left;
+    d.box.right = s.box.right;
+    d.box.bottom = s.box.bottom;
+    if (s.box.remove == "left")
+        d.removals.push_back({WallId::left, s.box.remove_at});
+    else if (s.box.remove == "right")
+        d.removals.push_back({WallId::right, s.box.remove_at});
+    return d;
+}
+
+Assembly make_assembly(const Scenario &s, const BuildProgress &progress, bool force) {
+    const std::string &m = s.packing.method;
+    if (m == "square")
+        return lattice(s, false);
+    if (m == "hex")
+        return lattice(s, true);
+    if (m == "file")
+        return from_file(s);
+    return gravity_deposition(s, progress, force);
+}
+
+BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force) {
+    BuiltWorld out{World(world_def(s)), {}, {}};
+    World &w = out.world;
+    w.particles.reserve(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+        w.particles.add(a.x[i], a.z[i], a.r[i], s.packing.density, a.vx[i], a.vz[i], a.omega[i]);
+    if (s.box.floor == "rough")
+        add_rough_floor(s, w);
+    w.initialise();
+    out.limit = stability_limit(w);
+    const double limit = out.limit.dt;
+    const std::string detail = "the stability limit is " + fmt(limit) + " s (disk " +
+                               std::to_string(out.limit.disk) + ", radius " +
+                               fmt(w.particles.r[out.limit.disk]) + " m, " +
+                               std::to_string(out.limit.springs) + " contacts)";
+    if (s.run.dt > limit && !force)
+        throw BuildError(where(s) + ": run.dt: " + fmt(s.run.dt) + " s is above " + detail +
+                         "; use a smaller run.dt, or --force to run anyway");
+    if (s.run.dt > limit)
+        out.warnings.push_back("run.dt " + fmt(s.run.dt) + " s is above " + detail + " (forced)");
+    else if (s.run.dt > 0.8 * limit)
+        out.warnings.push_back("run.dt " + fmt(s.run.dt) + " s is within 20 % of " + detail);
+    return out;
+}
+
+} // namespace mdem

@@ -1,0 +1,48 @@
+// Turns a validated Scenario into things the core can run: an assembly of disks (gravity
+// deposition, square or hexagonal lattice, or a file) and a World with its box, walls and
+// contact law. Settling is run here with the core; nothing is written to disk.
+#pragma once
+
+#include "core/assembly.hpp"
+#include "core/world.hpp"
+#include "scenario/scenario.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <vector>
+
+namespace mdem {
+
+// A scenario that cannot be built (a packing that does not fit, that does not settle, an
+// unstable time step). The message names the scenario file and the key at fault.
+class BuildError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// Radii from a normal distribution truncated to [min, max] (values outside are drawn again),
+// from a 64-bit Mersenne Twister seeded with `seed` and a Box-Muller transform, so the
+// sequence is the same on every platform.
+std::vector<double> sample_radii(const RadiusSpec &spec, std::size_t n, std::uint64_t seed);
+
+// Progress of a long build stage (settling): simulated time and the largest speed.
+using BuildProgress = std::function<void(double time, double max_speed)>;
+
+// The world definition of the scenario (box, walls, contact law, gravity, dt, removals).
+WorldDef world_def(const Scenario &s);
+
+// The assembly of the scenario: deposited and settled, a lattice, or read from a file.
+// Gravity deposition refuses a dt above its stability estimate unless `force`.
+Assembly make_assembly(const Scenario &s, const BuildProgress &progress = {}, bool force = false);
+
+// A world holding the assembly (plus the rough floor's grains when box.floor = "rough"),
+// initialised and ready to step. Refuses a dt above the stability limit unless `force`.
+struct BuiltWorld {
+    World world;
+    StabilityLimit limit;
+    std::vector<std::string> warnings;
+};
+BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force = false);
+
+} // namespace mdem

@@ -1,0 +1,308 @@
+#!/usr/bin/python3
+"""Checks the ParaView output of an mdem run with VTK itself.
+
+Owns the acceptance of *.vtp particle frames and *.pvd collections under one directory:
+each .vtp must load in vtkXMLPolyDataReader without error and carry the particle arrays
+with the right types, components and tuple counts, finite values, speed == |velocity|;
+each .pvd must be a VTK Collection whose files exist, whose timesteps increase, and whose
+timesteps match the TimeValue of the frames. It must not run the simulator or change any
+file. Run with /usr/bin/python3 (Debian's python3-vtk9); exits 1 with a message per problem.
+
+Usage: check_vtk.py DIRECTORY
+"""
+
+import base64
+import binascii
+import math
+import struct
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+try:
+    from vtkmodules.vtkCommonCore import (vtkCommand, vtkLogger, vtkOutputWindow,
+                                          vtkStringOutputWindow)
+    from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+    from vtkmodules.util.misc import calldata_type
+    from vtkmodules.util.vtkConstants import VTK_DOUBLE, VTK_FLOAT, VTK_STRING
+except ImportError as exc:  # the pyenv python3 on PATH has no vtk
+    sys.exit(f"check_vtk: cannot import vtk ({exc}); run with /usr/bin/python3")
+
+# name -> (VTK data type name, number of components)
+POINT_ARRAYS = {
+    "radius": ("double", 1),
+    "velocity": ("double", 3),
+    "speed": ("double", 1),
+    "displacement": ("double", 3),
+    "displacement_magnitude": ("double", 1),
+    "rotation": ("double", 1),
+    "angular_velocity": ("double", 1),
+    "id": ("long long", 1),
+    "fixed": ("unsigned char", 1),
+}
+REL_TOL = 1e-12
+TYPE_SIZES = {"Int8": 1, "UInt8": 1, "Int16": 2, "UInt16": 2, "Int32": 4, "UInt32": 4,
+              "Int64": 8, "UInt64": 8, "Float32": 4, "Float64": 8}
+
+
+class Problems:
+    def __init__(self):
+        self.messages = []
+
+    def add(self, where, what):
+        self.messages.append(f"{where}: {what}")
+
+
+def norms_agree(vector_array, magnitude_array, n):
+    """Index of the first tuple where magnitude != |vector| (relative REL_TOL), or None."""
+    for i in range(n):
+        v = vector_array.GetTuple3(i)
+        expected = math.sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2])
+        got = magnitude_array.GetValue(i)
+        if abs(got - expected) > REL_TOL * max(abs(expected), abs(got)):
+            return i
+    return None
+
+
+def first_non_finite(array):
+    comps = array.GetNumberOfComponents()
+    for i in range(array.GetNumberOfTuples()):
+        for c in range(comps):
+            if not math.isfinite(array.GetComponent(i, c)):
+                return i
+    return None
+
+
+def decode_binary(text, header_size):
+    """Header value and payload of an uncompressed binary DataArray, or raises ValueError.
+
+    VTK's own writer encodes header and data as two base64 runs, others as one: take both.
+    """
+    text = "".join(text.split())
+    try:
+        raw = base64.b64decode(text, validate=True)
+    except binascii.Error:
+        head_chars = 4 * ((header_size + 2) // 3)
+        try:
+            raw = (base64.b64decode(text[:head_chars], validate=True)[:header_size]
+                   + base64.b64decode(text[head_chars:], validate=True))
+        except binascii.Error as exc:
+            raise ValueError(f"invalid base64: {exc}") from exc
+    if len(raw) < header_size:
+        raise ValueError("shorter than its byte-count header")
+    (count,) = struct.unpack("<Q" if header_size == 8 else "<I", raw[:header_size])
+    return count, raw[header_size:]
+
+
+def check_binary_payloads(path, problems):
+    """VTK's reader does not notice a payload shorter than its header: check every
+    uncompressed binary DataArray's byte count against its base64 text."""
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as exc:
+        problems.add(path, f"not readable XML: {exc}")
+        return
+    if root.get("compressor") or root.get("byte_order", "LittleEndian") != "LittleEndian":
+        return
+    header_size = 8 if root.get("header_type") == "UInt64" else 4
+    for array in root.iter("DataArray"):
+        if array.get("format") != "binary":
+            continue
+        name = array.get("Name", "?")
+        try:
+            count, payload = decode_binary(array.text or "", header_size)
+        except ValueError as exc:
+            problems.add(path, f"DataArray '{name}': {exc}")
+            continue
+        if count != len(payload):
+            problems.add(path, f"DataArray '{name}': header says {count} bytes, "
+                         f"{len(payload)} present")
+            continue
+        size = TYPE_SIZES.get(array.get("type", ""), 1)
+        tuple_bytes = size * int(array.get("NumberOfComponents", "1"))
+        if count % tuple_bytes != 0:
+            problems.add(path, f"DataArray '{name}': {count} bytes is not a whole number of "
+                         f"{tuple_bytes}-byte tuples")
+
+
+def read_errors(reader, output_window):
+    """Runs the reader and returns the error and warning texts VTK produced."""
+    messages = []
+
+    @calldata_type(VTK_STRING)
+    def on_message(_obj, _event, text):
+        messages.append(str(text).strip())
+
+    reader.AddObserver(vtkCommand.ErrorEvent, on_message)
+    reader.AddObserver(vtkCommand.WarningEvent, on_message)
+    already = len(output_window.GetOutput())
+    reader.Update()
+    text = output_window.GetOutput()[already:].strip()
+    if text:
+        messages.append(text)
+    # Keep the "object: message" lines, not VTK's source locations and object dumps.
+    lines = [line.strip() for m in messages for line in m.splitlines()
+             if line.strip() and not line.startswith((" ", "ERROR: In", "Warning: In"))]
+    messages = list(dict.fromkeys(lines))  # unique, in order
+    if reader.GetErrorCode() != 0:
+        messages.append(f"reader error code {reader.GetErrorCode()}")
+    return messages
+
+
+def check_vtp(path, problems, output_window):
+    """Checks one frame; returns (number of points, TimeValue or None)."""
+    check_binary_payloads(path, problems)
+    reader = vtkXMLPolyDataReader()
+    reader.SetFileName(str(path))
+    errors = read_errors(reader, output_window)
+    if errors:
+        problems.add(path, "VTK reader: " + " | ".join(errors))
+        return 0, None
+    data = reader.GetOutput()
+    n = data.GetNumberOfPoints()
+    if n <= 0:
+        problems.add(path, "no points")
+        return 0, None
+    points = data.GetPoints().GetData()
+    bad = first_non_finite(points)
+    if bad is not None:
+        problems.add(path, f"point {bad} has a non-finite coordinate")
+
+    pd = data.GetPointData()
+    for k in range(pd.GetNumberOfArrays()):
+        array = pd.GetArray(k)
+        if array is not None and array.GetDataType() in (VTK_FLOAT, VTK_DOUBLE):
+            bad = first_non_finite(array)
+            if bad is not None:
+                problems.add(path, f"point array '{array.GetName()}' is not finite at {bad}")
+    valid = set()  # arrays of the expected type and shape
+    for name, (type_name, comps) in POINT_ARRAYS.items():
+        array = pd.GetAbstractArray(name)
+        if array is None:
+            problems.add(path, f"point array '{name}' is missing")
+        elif array.GetDataTypeAsString() != type_name:
+            problems.add(path, f"point array '{name}' is {array.GetDataTypeAsString()}, "
+                         f"expected {type_name}")
+        elif array.GetNumberOfComponents() != comps:
+            problems.add(path, f"point array '{name}' has {array.GetNumberOfComponents()} "
+                         f"components, expected {comps}")
+        elif array.GetNumberOfTuples() != n:
+            problems.add(path, f"point array '{name}' has {array.GetNumberOfTuples()} tuples "
+                         f"for {n} points")
+        else:
+            valid.add(name)
+    for vec, mag in (("velocity", "speed"), ("displacement", "displacement_magnitude")):
+        if vec in valid and mag in valid:
+            bad = norms_agree(pd.GetArray(vec), pd.GetArray(mag), n)
+            if bad is not None:
+                problems.add(path, f"'{mag}' differs from |{vec}| at point {bad}")
+    if "id" in valid:
+        ids = pd.GetArray("id")
+        if len({ids.GetValue(i) for i in range(n)}) != n:
+            problems.add(path, "point array 'id' has duplicates")
+
+    if data.GetNumberOfVerts() + data.GetNumberOfLines() == 0:
+        problems.add(path, "no vertex or line cells: the points would not render")
+
+    time_array = data.GetFieldData().GetArray("TimeValue")
+    if time_array is None or time_array.GetNumberOfTuples() != 1:
+        problems.add(path, "field array 'TimeValue' with one value is missing")
+        return n, None
+    time = time_array.GetValue(0)
+    if not math.isfinite(time):
+        problems.add(path, f"TimeValue {time} is not finite")
+        return n, None
+    return n, time
+
+
+def check_pvd(path, problems):
+    """Checks one collection; returns its list of (timestep, referenced path)."""
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as exc:
+        problems.add(path, f"not readable XML: {exc}")
+        return []
+    if root.tag != "VTKFile" or root.get("type") != "Collection":
+        problems.add(path, "root is not <VTKFile type=\"Collection\">")
+        return []
+    collection = root.find("Collection")
+    datasets = [] if collection is None else collection.findall("DataSet")
+    if not datasets:
+        problems.add(path, "no DataSet entries")
+        return []
+    entries = []
+    previous = None
+    for k, ds in enumerate(datasets):
+        file_attr, step_attr = ds.get("file"), ds.get("timestep")
+        if file_attr is None or step_attr is None:
+            problems.add(path, f"DataSet {k} lacks a file or timestep attribute")
+            continue
+        try:
+            step = float(step_attr)
+        except ValueError:
+            problems.add(path, f"DataSet {k}: timestep '{step_attr}' is not a number")
+            continue
+        if not math.isfinite(step):
+            problems.add(path, f"DataSet {k}: timestep '{step_attr}' is not finite")
+            continue
+        if previous is not None and not step > previous:
+            problems.add(path, f"DataSet {k}: timestep {step} does not increase "
+                         f"(previous {previous})")
+        previous = step
+        target = (path.parent / file_attr).resolve()
+        if not target.is_file():
+            problems.add(path, f"DataSet {k}: file '{file_attr}' does not exist")
+            continue
+        entries.append((step, target))
+    return entries
+
+
+def main(argv):
+    if len(argv) != 2:
+        print(__doc__.strip().splitlines()[-1], file=sys.stderr)
+        return 2
+    root = Path(argv[1])
+    if not root.is_dir():
+        print(f"check_vtk: FAIL: '{root}' is not a directory", file=sys.stderr)
+        return 1
+
+    # Collect VTK's messages instead of letting them go to the terminal unnoticed.
+    output_window = vtkStringOutputWindow()
+    vtkOutputWindow.SetInstance(output_window)
+    vtkLogger.SetStderrVerbosity(vtkLogger.VERBOSITY_OFF)
+
+    problems = Problems()
+    pvds = sorted(root.rglob("*.pvd"))
+    collections = {pvd: check_pvd(pvd, problems) for pvd in pvds}
+    vtps = {p.resolve() for p in root.rglob("*.vtp")}
+    vtps.update(t for entries in collections.values() for _, t in entries
+                if t.suffix == ".vtp")
+    if not vtps:
+        problems.add(root, "no .vtp files found")
+
+    times = {}
+    total_points = 0
+    for vtp in sorted(vtps):
+        n, time = check_vtp(vtp, problems, output_window)
+        total_points += n
+        times[vtp] = time
+    for pvd, entries in collections.items():
+        for step, target in entries:
+            t = times.get(target)
+            if t is not None and abs(t - step) > 1e-9 * max(1.0, abs(step)):
+                problems.add(pvd, f"timestep {step} of '{target.name}' differs from its "
+                             f"TimeValue {t}")
+
+    if problems.messages:
+        for m in problems.messages:
+            print(f"check_vtk: FAIL: {m}", file=sys.stderr)
+        print(f"check_vtk: {len(problems.messages)} problem(s) in {root}", file=sys.stderr)
+        return 1
+    n_steps = sum(len(e) for e in collections.values())
+    print(f"check_vtk: OK: {len(vtps)} .vtp file(s), {total_points} points, "
+          f"{len(pvds)} .pvd collection(s) with {n_steps} timestep(s) in {root}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

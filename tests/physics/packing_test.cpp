@@ -1,0 +1,89 @@
+// Assemblies: the radius distribution, gravity deposition to a height or a count, lattices.
+#include "scenario/builder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+namespace mdem {
+namespace {
+
+TEST(Packing, RadiiFollowTheTruncatedNormalDistribution) {
+    RadiusSpec spec; // Table 1: mean 0.10, std 0.015, clipped to [0.05, 0.15]
+    const std::size_t n = 20000;
+    const auto r = sample_radii(spec, n, 3);
+    ASSERT_EQ(r.size(), n);
+    double s = 0, s2 = 0;
+    for (double v : r) {
+        ASSERT_GE(v, spec.min);
+        ASSERT_LE(v, spec.max);
+        s += v;
+        s2 += v * v;
+    }
+    const double mean = s / n;
+    const double sd = std::sqrt(s2 / n - mean * mean);
+    // Truncation at +-3.3 sigma changes the moments by less than 0.1 %; 4 standard errors.
+    EXPECT_NEAR(mean, spec.mean, 4.0 * spec.std / std::sqrt(double(n)));
+    EXPECT_NEAR(sd, spec.std, 4.0 * spec.std / std::sqrt(2.0 * double(n)) + 1e-3 * spec.std);
+    // Seeded: the same seed gives the same radii.
+    EXPECT_EQ(sample_radii(spec, 100, 3), std::vector<double>(r.begin(), r.begin() + 100));
+}
+
+double area(const Assembly &a) {
+    double s = 0;
+    for (double r : a.r)
+        s += std::numbers::pi * r * r;
+    return s;
+}
+
+TEST(Packing, GravityDepositionFillsTheBoxToTheHeightAtRest) {
+    Scenario s;
+    s.packing.width = 3.0;
+    s.packing.height = 1.0;
+    const Assembly a = make_assembly(s);
+    double top = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_LE(a.z[i], s.packing.height);
+        // Disks at rest press into the side walls by their contact overlap, far below 2 % r.
+        EXPECT_GE(a.x[i] - a.r[i], -0.02 * a.r[i]);
+        EXPECT_LE(a.x[i] + a.r[i], s.packing.width + 0.02 * a.r[i]);
+        top = std::max(top, a.z[i] + a.r[i]);
+    }
+    // A random packing of polydisperse disks: packing fraction near 0.82 (centres at or
+    // below the height, so the area is counted against width * height).
+    EXPECT_LT(top, s.packing.height + s.packing.radius.max);
+    const double fraction = area(a) / (s.packing.width * s.packing.height);
+    EXPECT_GT(fraction, 0.75);
+    EXPECT_LT(fraction, 0.88);
+    // Reproducible.
+    const Assembly b = make_assembly(s);
+    EXPECT_EQ(a.x, b.x);
+    EXPECT_EQ(a.z, b.z);
+}
+
+TEST(Packing, CountFixesTheNumberOfDisks) {
+    Scenario s;
+    s.packing.width = 2.0;
+    s.packing.count = 60;
+    const Assembly a = make_assembly(s);
+    EXPECT_EQ(a.size(), 60U);
+}
+
+TEST(Packing, SquareAndHexLatticesHaveTheirSpacing) {
+    Scenario s;
+    s.packing.width = 1.0;
+    s.packing.height = 0.6;
+    s.packing.method = "square";
+    const Assembly sq = make_assembly(s);
+    EXPECT_EQ(sq.size(), 5U * 3U); // 0.2 m spacing: 5 columns, 3 rows
+    EXPECT_NEAR(sq.x[1] - sq.x[0], 0.2, 1e-12);
+    EXPECT_NEAR(sq.z[5] - sq.z[0], 0.2, 1e-12);
+    s.packing.method = "hex";
+    const Assembly hx = make_assembly(s);
+    EXPECT_NEAR(hx.z[5] - hx.z[0], 0.2 * std::sqrt(3.0) / 2.0, 1e-12);
+    EXPECT_NEAR(hx.x[5] - hx.x[0], 0.1, 1e-12);
+}
+
+} // namespace
+} // namespace mdem

@@ -1,0 +1,461 @@
+// Unit tests of the io layer: atomic file replacement, the assembly CSV format (exact
+// round trip and one test per error message) and the VTK XML writer (base64 vectors,
+// document structure, decoded payloads). They use temporary directories only and must not
+// depend on ParaView or Python (tests/cli/check_vtk.py checks the files with VTK itself).
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "io/assembly_csv.hpp"
+#include "io/atomic_file.hpp"
+#include "io/vtk_writer.hpp"
+
+namespace fs = std::filesystem;
+using namespace mdem;
+
+namespace {
+
+// A fresh directory, removed with its content at the end of the test.
+class TempDir {
+public:
+    TempDir() {
+        static int counter = 0;
+        path_ = fs::temp_directory_path() /
+                ("mdem_io_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+        fs::remove_all(path_);
+        fs::create_directories(path_);
+    }
+    TempDir(const TempDir &) = delete;
+    TempDir &operator=(const TempDir &) = delete;
+    ~TempDir() {
+        std::error_code ec;
+        fs::remove_all(path_, ec);
+    }
+    const fs::path &path() const { return path_; }
+    fs::path operator/(const std::string &name) const { return path_ / name; }
+
+private:
+    fs::path path_;
+};
+
+std::string read_text(const fs::path &p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+std::vector<std::string> dir_entries(const fs::path &dir) {
+    std::vector<std::string> names;
+    for (const auto &e : fs::directory_iterator(dir))
+        names.push_back(e.path().filename().string());
+    return names;
+}
+
+// Message of the IoError thrown by f; fails the test if none is thrown.
+template <class F> std::string io_error_message(F &&f) {
+    try {
+        f();
+    } catch (const IoError &e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no IoError thrown";
+    return {};
+}
+
+// Writes content to dir/name and returns the error message of reading it.
+std::string csv_error(const TempDir &dir, const std::string &name, const std::string &content) {
+    const fs::path p = dir / name;
+    write_file_atomic(p, content);
+    return io_error_message([&] { (void)read_assembly_csv(p); });
+}
+
+std::string base64_decode(std::string_view s) {
+    auto value = [](char c) -> std::uint32_t {
+        if (c >= 'A' && c <= 'Z')
+            return static_cast<std::uint32_t>(c - 'A');
+        if (c >= 'a' && c <= 'z')
+            return static_cast<std::uint32_t>(c - 'a' + 26);
+        if (c >= '0' && c <= '9')
+            return static_cast<std::uint32_t>(c - '0' + 52);
+        return c == '+' ? 62U : 63U;
+    };
+    std::string out;
+    for (std::size_t i = 0; i + 4 <= s.size(); i += 4) {
+        const std::uint32_t v = value(s[i]) << 18 | value(s[i + 1]) << 12 |
+                                (s[i + 2] == '=' ? 0U : value(s[i + 2]) << 6) |
+                                (s[i + 3] == '=' ? 0U : value(s[i + 3]));
+        out += static_cast<char>((v >> 16) & 0xFF);
+        if (s[i + 2] != '=')
+            out += static_cast<char>((v >> 8) & 0xFF);
+        if (s[i + 3] != '=')
+            out += static_cast<char>(v & 0xFF);
+    }
+    return out;
+}
+
+// The decoded payload (after the UInt64 byte count, which is checked) of the DataArray
+// named `name` in an XML document.
+template <class T> std::vector<T> decoded_array(const std::string &xml, const std::string &name) {
+    const auto at = xml.find("Name=\"" + name + "\"");
+    EXPECT_NE(at, std::string::npos) << name;
+    if (at == std::string::npos)
+        return {};
+    const auto begin = xml.find('>', at) + 1;
+    const auto end = xml.find('<', begin);
+    const std::string bytes = base64_decode(std::string_view(xml).substr(begin, end - begin));
+    std::uint64_t count = 0;
+    EXPECT_GE(bytes.size(), sizeof count);
+    std::memcpy(&count, bytes.data(), sizeof count);
+    EXPECT_EQ(count, bytes.size() - sizeof count) << name;
+    std::vector<T> values((bytes.size() - sizeof count) / sizeof(T));
+    std::memcpy(values.data(), bytes.data() + sizeof count, values.size() * sizeof(T));
+    return values;
+}
+
+} // namespace
+
+// ---------------------------------------------------------------- atomic file
+
+TEST(AtomicFile, WritesAndLeavesNoTemporary) {
+    TempDir dir;
+    const fs::path p = dir / "out.txt";
+    write_file_atomic(p, "hello\n");
+    EXPECT_EQ(read_text(p), "hello\n");
+    EXPECT_EQ(dir_entries(dir.path()), std::vector<std::string>{"out.txt"});
+}
+
+TEST(AtomicFile, ReplacesExistingContent) {
+    TempDir dir;
+    const fs::path p = dir / "out.txt";
+    write_file_atomic(p, "a much longer first version\n");
+    write_file_atomic(p, "v2");
+    EXPECT_EQ(read_text(p), "v2");
+    write_file_atomic(p, "");
+    EXPECT_EQ(read_text(p), "");
+    EXPECT_EQ(dir_entries(dir.path()), std::vector<std::string>{"out.txt"});
+}
+
+TEST(AtomicFile, MissingDirectoryThrowsNamingTheFile) {
+    TempDir dir;
+    const fs::path p = dir / "no_such_dir" / "out.txt";
+    const std::string msg = io_error_message([&] { write_file_atomic(p, "x"); });
+    EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find("No such file or directory"), std::string::npos) << msg;
+}
+
+TEST(AtomicFile, FileWhereDirectoryExpectedThrows) {
+    TempDir dir;
+    write_file_atomic(dir / "plain", "x");
+    const fs::path p = dir / "plain" / "out.txt";
+    const std::string msg = io_error_message([&] { write_file_atomic(p, "x"); });
+    EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find("Not a directory"), std::string::npos) << msg;
+}
+
+TEST(AtomicFile, UnwritableDirectoryThrowsEvenForRoot) {
+    const fs::path p = "/proc/mdem_io_test_out.txt";
+    const std::string msg = io_error_message([&] { write_file_atomic(p, "x"); });
+    EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
+}
+
+TEST(AtomicFile, FailedRenameRemovesTemporary) {
+    TempDir dir;
+    fs::create_directories(dir / "target" / "child"); // a non-empty directory cannot be replaced
+    const fs::path p = dir / "target";
+    const std::string msg = io_error_message([&] { write_file_atomic(p, "x"); });
+    EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find("rename"), std::string::npos) << msg;
+    EXPECT_EQ(dir_entries(dir.path()), std::vector<std::string>{"target"});
+}
+
+TEST(AtomicFile, RejectsPathWithoutFileName) {
+    TempDir dir;
+    EXPECT_THROW(write_file_atomic(dir.path() / "", "x"), IoError);
+}
+
+// ---------------------------------------------------------------- assembly CSV
+
+TEST(AssemblyCsv, RoundTripIsBitIdentical) {
+    const double tiny = std::numeric_limits<double>::denorm_min();
+    const double big = std::numeric_limits<double>::max();
+    Assembly a;
+    a.add(0.1, -0.0, 0.1, 1e-300, -1e-300, 0.0);
+    a.add(1.0 / 3.0, 2.0 / 3.0, 1e-300, -0.0, tiny, -tiny);
+    a.add(-big, big, big, std::numbers::pi, -std::numbers::e, 123456789.0123456789);
+    a.add(5e-324, 2.2250738585072014e-308, 0.30000000000000004, 1e22, -1e-7, 0.5);
+    TempDir dir;
+    const fs::path p = dir / "a.csv";
+    write_file_atomic(p, assembly_to_csv(a));
+    const Assembly b = read_assembly_csv(p);
+    ASSERT_EQ(b.size(), a.size());
+    auto same_bits = [](const std::vector<double> &u, const std::vector<double> &v) {
+        for (std::size_t i = 0; i < u.size(); ++i)
+            if (std::bit_cast<std::uint64_t>(u[i]) != std::bit_cast<std::uint64_t>(v[i]))
+                return false;
+        return u.size() == v.size();
+    };
+    EXPECT_TRUE(same_bits(a.x, b.x));
+    EXPECT_TRUE(same_bits(a.z, b.z));
+    EXPECT_TRUE(same_bits(a.r, b.r));
+    EXPECT_TRUE(same_bits(a.vx, b.vx));
+    EXPECT_TRUE(same_bits(a.vz, b.vz));
+    EXPECT_TRUE(same_bits(a.omega, b.omega));
+    EXPECT_TRUE(std::signbit(b.z[0]));
+}
+
+TEST(AssemblyCsv, WriterUsesShortestForm) {
+    Assembly a;
+    a.add(0.1, -0.0, 0.05, 0.0, 1e-300, 2.5);
+    EXPECT_EQ(assembly_to_csv(a), "x,z,r,vx,vz,omega\n0.1,-0,0.05,0,1e-300,2.5\n");
+}
+
+TEST(AssemblyCsv, WriterRejectsUnreadableValues) {
+    Assembly a;
+    a.add(0.0, std::nan(""), 0.1);
+    EXPECT_THROW((void)assembly_to_csv(a), IoError);
+    Assembly b;
+    b.add(0.0, 0.0, 0.0);
+    EXPECT_THROW((void)assembly_to_csv(b), IoError);
+}
+
+TEST(AssemblyCsv, ReadsColumnsInAnyOrderWithCommentsAndOptionalColumns) {
+    TempDir dir;
+    const fs::path p = dir / "a.csv";
+    write_file_atomic(p, "# a packing\n"
+                         "\n"
+                         "r, omega ,x,z\r\n"
+                         "0.1,2,3,4\r\n"
+                         "  # an indented comment\n"
+                         "\t\n"
+                         "+0.2, -1e-3, 5 ,6\n");
+    const Assembly a = read_assembly_csv(p);
+    ASSERT_EQ(a.size(), 2U);
+    EXPECT_EQ(a.x, (std::vector<double>{3, 5}));
+    EXPECT_EQ(a.z, (std::vector<double>{4, 6}));
+    EXPECT_EQ(a.r, (std::vector<double>{0.1, 0.2}));
+    EXPECT_EQ(a.omega, (std::vector<double>{2, -1e-3}));
+    EXPECT_EQ(a.vx, (std::vector<double>{0, 0}));
+    EXPECT_EQ(a.vz, (std::vector<double>{0, 0}));
+}
+
+TEST(AssemblyCsv, ErrorsNamePathAndLine) {
+    TempDir dir;
+    struct Case {
+        std::string content;
+        std::size_t line;
+        std::string problem;
+    };
+    const std::vector<Case> cases = {
+        {"x,z\n1,2\n", 1, "missing column 'r'"},
+        {"# c\nx,r\n1,2\n", 2, "missing column 'z'"},
+        {"x,z,r,foo\n", 1, "unknown column 'foo'"},
+        {"x,z,r,x\n", 1, "appears twice"},
+        {"x,z,r\n1,2,3\n1,2\n", 3, "expected 3 fields"},
+        {"x,z,r\n1,2,3,4\n", 2, "expected 3 fields"},
+        {"x,z,r\n1,2,3,\n", 2, "expected 3 fields"},
+        {"x,z,r\n1,abc,3\n", 2, "column 'z': 'abc' is not a number"},
+        {"x,z,r\n1,2,0.1x\n", 2, "'0.1x' is not a number"},
+        {"x,z,r\n1,,3\n", 2, "column 'z' is empty"},
+        {"x,z,r\n\n1,2,nan\n", 3, "'nan' is not finite"},
+        {"x,z,r\ninf,2,1\n", 2, "'inf' is not finite"},
+        {"x,z,r\n-INFINITY,2,1\n", 2, "is not finite"},
+        {"x,z,r\n1e999,2,1\n", 2, "out of range"},
+        {"x,z,r\n1,2,0\n", 2, "radius r must be positive"},
+        {"x,z,r\n1,2,-0.5\n", 2, "radius r must be positive, found -0.5"},
+        {"x,z,r,vx\n1,2,1,--1\n", 2, "column 'vx': '--1' is not a number"},
+        {"", 0, "no header line"},
+        {"# only\n# comments\n", 2, "no header line"},
+        {"x,z,r\n# no disks\n", 2, "no disks"},
+    };
+    for (std::size_t k = 0; k < cases.size(); ++k) {
+        const std::string name = "bad" + std::to_string(k) + ".csv";
+        const std::string msg = csv_error(dir, name, cases[k].content);
+        const std::string prefix =
+            (dir / name).string() + ":" + std::to_string(cases[k].line) + ": ";
+        EXPECT_EQ(msg.rfind(prefix, 0), 0U) << "case " << k << ": " << msg;
+        EXPECT_NE(msg.find(cases[k].problem), std::string::npos) << "case " << k << ": " << msg;
+    }
+}
+
+TEST(AssemblyCsv, MissingFileThrows) {
+    TempDir dir;
+    const fs::path p = dir / "absent.csv";
+    const std::string msg = io_error_message([&] { (void)read_assembly_csv(p); });
+    EXPECT_EQ(msg.rfind(p.string() + ":0: cannot open", 0), 0U) << msg;
+}
+
+TEST(AssemblyCsv, RefusesFileLargerThanLimit) {
+    TempDir dir;
+    const fs::path p = dir / "huge.csv";
+    write_file_atomic(p, "x,z,r\n1,2,3\n");
+    fs::resize_file(p, max_assembly_csv_bytes + 1); // sparse: no real disk space used
+    const std::string msg = io_error_message([&] { (void)read_assembly_csv(p); });
+    EXPECT_EQ(msg.rfind(p.string() + ":0: ", 0), 0U) << msg;
+    EXPECT_NE(msg.find("512 MiB"), std::string::npos) << msg;
+}
+
+TEST(AssemblyCsv, FromStoreKeepsActiveMobileDisks) {
+    ParticleStore p;
+    p.add(0.0, 0.0, 0.1, 2000.0, 1.0, 2.0, 3.0);
+    p.add(1.0, 0.0, 0.2, 2000.0);
+    p.add(2.0, 0.0, 0.3, 2000.0);
+    p.add(3.0, 1.0, 0.4, 2000.0, -1.0);
+    p.fix(1);
+    p.active[2] = 0;
+    const Assembly a = assembly_from_store(p);
+    ASSERT_EQ(a.size(), 2U);
+    EXPECT_EQ(a.x, (std::vector<double>{0.0, 3.0}));
+    EXPECT_EQ(a.z, (std::vector<double>{0.0, 1.0}));
+    EXPECT_EQ(a.r, (std::vector<double>{0.1, 0.4}));
+    EXPECT_EQ(a.vx, (std::vector<double>{1.0, -1.0}));
+    EXPECT_EQ(a.vz, (std::vector<double>{2.0, 0.0}));
+    EXPECT_EQ(a.omega, (std::vector<double>{3.0, 0.0}));
+}
+
+// ---------------------------------------------------------------- VTK
+
+TEST(Base64, KnownVectors) {
+    // RFC 4648 section 10
+    EXPECT_EQ(base64_encode(""), "");
+    EXPECT_EQ(base64_encode("f"), "Zg==");
+    EXPECT_EQ(base64_encode("fo"), "Zm8=");
+    EXPECT_EQ(base64_encode("foo"), "Zm9v");
+    EXPECT_EQ(base64_encode("foob"), "Zm9vYg==");
+    EXPECT_EQ(base64_encode("fooba"), "Zm9vYmE=");
+    EXPECT_EQ(base64_encode("foobar"), "Zm9vYmFy");
+    EXPECT_EQ(base64_encode(std::string("\xff\xfe\xfd\x00\x3e\x3f", 6)), "//79AD4/");
+    EXPECT_EQ(base64_encode(std::string("\0\0\0", 3)), "AAAA");
+}
+
+TEST(Base64, DecodesBackForAllByteValues) {
+    std::string all;
+    for (int c = 0; c < 256; ++c)
+        all += static_cast<char>(c);
+    for (std::size_t n = 0; n <= all.size(); n += 37)
+        EXPECT_EQ(base64_decode(base64_encode(all.substr(0, n))), all.substr(0, n));
+}
+
+namespace {
+
+ParticleStore three_disks() {
+    ParticleStore p;
+    p.add(1.0, 2.0, 0.1, 2000.0, 3.0, 4.0, 0.5);
+    p.add(5.0, 6.0, 0.2, 2000.0);
+    p.add(7.0, 8.0, 0.3, 2000.0, -1.0, 0.0, -2.0);
+    p.add(9.0, 9.0, 0.4, 2000.0);
+    p.fix(1);
+    p.active[3] = 0; // not written
+    p.x[0] = 1.5;    // displaced by (0.5, 0)
+    p.theta[2] = 0.25;
+    p.id = {10, 11, 12, 13};
+    return p;
+}
+
+} // namespace
+
+TEST(Vtp, ContainsExpectedArrays) {
+    const std::string xml = particles_to_vtp(three_disks(), 0.125);
+    EXPECT_EQ(xml.rfind("<?xml version=\"1.0\"?>\n<VTKFile type=\"PolyData\" version=\"1.0\" "
+                        "byte_order=\"LittleEndian\" header_type=\"UInt64\">",
+                        0),
+              0U);
+    EXPECT_NE(xml.find("<Piece NumberOfPoints=\"3\" NumberOfVerts=\"3\" NumberOfLines=\"0\""),
+              std::string::npos);
+    for (const std::string name :
+         {"radius", "speed", "displacement_magnitude", "rotation", "angular_velocity"})
+        EXPECT_NE(xml.find("type=\"Float64\" Name=\"" + name + "\" NumberOfComponents=\"1\""),
+                  std::string::npos)
+            << name;
+    for (const std::string name : {"velocity", "displacement", "Points"})
+        EXPECT_NE(xml.find("type=\"Float64\" Name=\"" + name + "\" NumberOfComponents=\"3\""),
+                  std::string::npos)
+            << name;
+    EXPECT_NE(xml.find("type=\"Int64\" Name=\"id\" NumberOfComponents=\"1\""), std::string::npos);
+    EXPECT_NE(xml.find("type=\"UInt8\" Name=\"fixed\" NumberOfComponents=\"1\""),
+              std::string::npos);
+    EXPECT_NE(xml.find("Name=\"TimeValue\" NumberOfComponents=\"1\" NumberOfTuples=\"1\""),
+              std::string::npos);
+    EXPECT_NE(xml.find("format=\"binary\""), std::string::npos);
+    EXPECT_EQ(xml.find("format=\"ascii\""), std::string::npos);
+}
+
+TEST(Vtp, PayloadsDecodeToTheState) {
+    const std::string xml = particles_to_vtp(three_disks(), 0.125);
+    EXPECT_EQ(decoded_array<double>(xml, "TimeValue"), std::vector<double>{0.125});
+    EXPECT_EQ(decoded_array<double>(xml, "Points"),
+              (std::vector<double>{1.5, 0, 2, 5, 0, 6, 7, 0, 8}));
+    EXPECT_EQ(decoded_array<double>(xml, "radius"), (std::vector<double>{0.1, 0.2, 0.3}));
+    EXPECT_EQ(decoded_array<double>(xml, "velocity"),
+              (std::vector<double>{3, 0, 4, 0, 0, 0, -1, 0, 0}));
+    EXPECT_EQ(decoded_array<double>(xml, "speed"), (std::vector<double>{5, 0, 1}));
+    EXPECT_EQ(decoded_array<double>(xml, "displacement"),
+              (std::vector<double>{0.5, 0, 0, 0, 0, 0, 0, 0, 0}));
+    EXPECT_EQ(decoded_array<double>(xml, "displacement_magnitude"),
+              (std::vector<double>{0.5, 0, 0}));
+    EXPECT_EQ(decoded_array<double>(xml, "rotation"), (std::vector<double>{0, 0, 0.25}));
+    EXPECT_EQ(decoded_array<double>(xml, "angular_velocity"), (std::vector<double>{0.5, 0, -2}));
+    EXPECT_EQ(decoded_array<std::int64_t>(xml, "id"), (std::vector<std::int64_t>{10, 11, 12}));
+    EXPECT_EQ(decoded_array<std::uint8_t>(xml, "fixed"), (std::vector<std::uint8_t>{0, 1, 0}));
+    EXPECT_EQ(decoded_array<std::int64_t>(xml, "connectivity"),
+              (std::vector<std::int64_t>{0, 1, 2}));
+    EXPECT_EQ(decoded_array<std::int64_t>(xml, "offsets"), (std::vector<std::int64_t>{1, 2, 3}));
+}
+
+TEST(Vtp, BuilderWritesLinesAndCellData) {
+    VtpBuilder b;
+    b.set_points({0, 0, 0, 1, 0, 0, 1, 0, 1});
+    b.set_lines({0, 1, 1, 2});
+    const std::vector<std::uint8_t> mode = {0, 1};
+    b.add_cell_array("mode", 1, mode);
+    const std::string xml = b.str();
+    EXPECT_NE(xml.find("NumberOfPoints=\"3\" NumberOfVerts=\"0\" NumberOfLines=\"2\""),
+              std::string::npos);
+    EXPECT_NE(xml.find("<Lines>"), std::string::npos);
+    EXPECT_EQ(xml.find("<Verts>"), std::string::npos);
+    EXPECT_EQ(decoded_array<std::int64_t>(xml, "connectivity"),
+              (std::vector<std::int64_t>{0, 1, 1, 2}));
+    EXPECT_EQ(decoded_array<std::int64_t>(xml, "offsets"), (std::vector<std::int64_t>{2, 4}));
+    EXPECT_EQ(decoded_array<std::uint8_t>(xml, "mode"), (std::vector<std::uint8_t>{0, 1}));
+}
+
+TEST(Vtp, BuilderChecksCounts) {
+    VtpBuilder b;
+    b.set_points({0, 0, 0, 1, 0, 0});
+    const std::vector<double> one = {1.0};
+    b.add_point_array("short", 1, one);
+    EXPECT_THROW((void)b.str(), std::logic_error);
+
+    VtpBuilder c;
+    c.set_points({0, 0, 0});
+    c.set_lines({0, 1});
+    EXPECT_THROW((void)c.str(), std::logic_error);
+
+    VtpBuilder d;
+    const std::vector<double> five = {1, 2, 3, 4, 5};
+    EXPECT_THROW(d.add_point_array("v", 3, five), std::invalid_argument);
+    EXPECT_THROW(d.set_points({1, 2}), std::invalid_argument);
+}
+
+TEST(Pvd, ListsDataSetsWithEscapedNames) {
+    const std::string xml = pvd_collection({{0.0, "frame_0.vtp"}, {0.1, "a&b \"c\".vtp"}});
+    EXPECT_NE(xml.find("<VTKFile type=\"Collection\""), std::string::npos);
+    EXPECT_NE(xml.find("<DataSet timestep=\"0\" group=\"\" part=\"0\" file=\"frame_0.vtp\"/>"),
+              std::string::npos);
+    EXPECT_NE(xml.find("<DataSet timestep=\"0.1\" group=\"\" part=\"0\" "
+                       "file=\"a&amp;b &quot;c&quot;.vtp\"/>"),
+              std::string::npos);
+    EXPECT_THROW((void)pvd_collection({{std::nan(""), "x.vtp"}}), std::invalid_argument);
+}

@@ -1,0 +1,515 @@
+#include "scenario/scenario_loader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+namespace mdem {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A fresh folder for one test, under GoogleTest's temporary directory.
+fs::path test_dir() {
+    const auto *info = testing::UnitTest::GetInstance()->current_test_info();
+    const fs::path dir = fs::path(testing::TempDir()) / "mdem_scenario_loader" /
+                         (std::string(info->test_suite_name()) + "." + info->name());
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    return dir;
+}
+
+fs::path write_file(const fs::path &path, const std::string &text) {
+    fs::create_directories(path.parent_path());
+    std::ofstream out(path, std::ios::binary);
+    out << text;
+    return path;
+}
+
+// The message of the ScenarioError that reading `text` as "cliff.toml" throws.
+std::string error_of(const std::string &text, const std::vector<std::string> &overrides = {}) {
+    try {
+        scenario_from_string(text, "cliff.toml", overrides);
+    } catch (const ScenarioError &e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no ScenarioError for:\n" << text;
+    return "";
+}
+
+std::string load_error_of(const std::string &path) {
+    try {
+        load_scenario(path);
+    } catch (const ScenarioError &e) {
+        return e.what();
+    }
+    ADD_FAILURE() << "no ScenarioError for " << path;
+    return "";
+}
+
+#define EXPECT_CONTAINS(haystack, needle)                                                          \
+    EXPECT_NE(std::string(haystack).find(needle), std::string::npos)                               \
+        << "message: " << (haystack) << "\nexpected to contain: " << (needle)
+
+TEST(ScenarioLoader, GivesTableOneDefaultsForAnEmptyFile) {
+    const Scenario s = scenario_from_string("", "empty.toml");
+    EXPECT_EQ(s.path, "empty.toml");
+    EXPECT_EQ(s.name, "empty");
+    EXPECT_DOUBLE_EQ(s.run.dt, 2.0e-4);
+    EXPECT_DOUBLE_EQ(s.run.duration, 4.0);
+    EXPECT_DOUBLE_EQ(s.run.gravity, 9.81);
+    EXPECT_EQ(s.packing.method, "gravity");
+    EXPECT_DOUBLE_EQ(s.packing.width, 10.0);
+    EXPECT_DOUBLE_EQ(s.packing.height, 3.0);
+    EXPECT_EQ(s.packing.count, 0);
+    EXPECT_DOUBLE_EQ(s.packing.radius.mean, 0.10);
+    EXPECT_DOUBLE_EQ(s.packing.radius.std, 0.015);
+    EXPECT_DOUBLE_EQ(s.packing.radius.min, 0.05);
+    EXPECT_DOUBLE_EQ(s.packing.radius.max, 0.15);
+    EXPECT_DOUBLE_EQ(s.packing.density, 2000.0);
+    EXPECT_TRUE(s.box.left);
+    EXPECT_TRUE(s.box.right);
+    EXPECT_TRUE(s.box.bottom);
+    EXPECT_EQ(s.box.floor, "flat");
+    EXPECT_EQ(s.box.remove, "right");
+    EXPECT_DOUBLE_EQ(s.box.remove_at, 0.0);
+    EXPECT_DOUBLE_EQ(s.contact.kn, 6.0e6);
+    EXPECT_DOUBLE_EQ(s.contact.ks, 1.5e6);
+    EXPECT_DOUBLE_EQ(s.contact.friction_deg, 11.0);
+    EXPECT_DOUBLE_EQ(s.contact.restitution, 0.2);
+    EXPECT_DOUBLE_EQ(s.contact.viscosity, 0.0);
+    EXPECT_EQ(scenario_to_toml(s), scenario_to_toml(Scenario{}));
+}
+
+TEST(ScenarioLoader, LoadsAFileAndNamesTheScenarioAfterItsStem) {
+    const fs::path file = write_file(test_dir() / "cliff_a.toml", "[contact]\nkn = 1e7\n");
+    const Scenario s = load_scenario(file.string());
+    EXPECT_EQ(s.path, file.string());
+    EXPECT_EQ(s.name, "cliff_a");
+    EXPECT_DOUBLE_EQ(s.contact.kn, 1e7);
+}
+
+TEST(ScenarioLoader, ReadsEveryTable) {
+    const Scenario s = scenario_from_string(R"(
+[run]
+dt = 1e-4
+duration = 2.5
+gravity = 0
+skin = 0.01
+[packing]
+method = "hex"
+width = 5
+height = 2
+count = 300
+density = 2650.0
+seed = 42
+spacing = 0.25
+rest_speed = 0.001
+settle_time = 10
+[packing.radius]
+mean = 0.12
+std = 0
+min = 0.1
+max = 0.14
+[box]
+left = false
+right = true
+bottom = true
+floor_length = 0
+floor = "rough"
+floor_grain_radius = 0.05
+remove = "left"
+remove_at = 0.5
+[contact]
+kn = 1e7
+ks = 2e6
+friction_deg = 30
+restitution = 1
+viscosity = 5
+[output]
+dir = "out/a"
+every = 0
+timeseries_every = 0.05
+vtk = false
+timeseries = false
+final_csv = false
+)",
+                                            "all.toml");
+    EXPECT_DOUBLE_EQ(s.run.dt, 1e-4);
+    EXPECT_DOUBLE_EQ(s.run.duration, 2.5);
+    EXPECT_DOUBLE_EQ(s.run.gravity, 0.0);
+    EXPECT_DOUBLE_EQ(s.run.skin, 0.01);
+    EXPECT_EQ(s.packing.method, "hex");
+    EXPECT_DOUBLE_EQ(s.packing.width, 5.0);
+    EXPECT_DOUBLE_EQ(s.packing.height, 2.0);
+    EXPECT_EQ(s.packing.count, 300);
+    EXPECT_DOUBLE_EQ(s.packing.density, 2650.0);
+    EXPECT_EQ(s.packing.seed, 42);
+    EXPECT_DOUBLE_EQ(s.packing.spacing, 0.25);
+    EXPECT_DOUBLE_EQ(s.packing.rest_speed, 0.001);
+    EXPECT_DOUBLE_EQ(s.packing.settle_time, 10.0);
+    EXPECT_DOUBLE_EQ(s.packing.radius.mean, 0.12);
+    EXPECT_DOUBLE_EQ(s.packing.radius.std, 0.0);
+    EXPECT_DOUBLE_EQ(s.packing.radius.min, 0.1);
+    EXPECT_DOUBLE_EQ(s.packing.radius.max, 0.14);
+    EXPECT_FALSE(s.box.left);
+    EXPECT_DOUBLE_EQ(s.box.floor_length, 0.0);
+    EXPECT_EQ(s.box.floor, "rough");
+    EXPECT_DOUBLE_EQ(s.box.floor_grain_radius, 0.05);
+    EXPECT_EQ(s.box.remove, "left");
+    EXPECT_DOUBLE_EQ(s.box.remove_at, 0.5);
+    EXPECT_DOUBLE_EQ(s.contact.kn, 1e7);
+    EXPECT_DOUBLE_EQ(s.contact.ks, 2e6);
+    EXPECT_DOUBLE_EQ(s.contact.friction_deg, 30.0);
+    EXPECT_DOUBLE_EQ(s.contact.restitution, 1.0);
+    EXPECT_DOUBLE_EQ(s.contact.viscosity, 5.0);
+    EXPECT_EQ(s.output.dir, "out/a");
+    EXPECT_DOUBLE_EQ(s.output.every, 0.0);
+    EXPECT_DOUBLE_EQ(s.output.timeseries_every, 0.05);
+    EXPECT_FALSE(s.output.vtk);
+    EXPECT_FALSE(s.output.timeseries);
+    EXPECT_FALSE(s.output.final_csv);
+}
+
+TEST(ScenarioLoader, AcceptsDottedRadiusKeysInsidePacking) {
+    const Scenario s =
+        scenario_from_string("[packing]\nradius.mean = 0.08\nradius.min = 0.06\n", "d.toml");
+    EXPECT_DOUBLE_EQ(s.packing.radius.mean, 0.08);
+    EXPECT_DOUBLE_EQ(s.packing.radius.min, 0.06);
+    EXPECT_DOUBLE_EQ(s.packing.radius.max, 0.15);
+}
+
+TEST(ScenarioLoader, ReportsSyntaxErrorsWithLineAndColumn) {
+    const std::string message = error_of("[contact]\nkn = = 5\n");
+    EXPECT_EQ(message.rfind("cliff.toml:2:", 0), 0u) << message;
+}
+
+TEST(ScenarioLoader, RejectsUnknownKeyWithSuggestion) {
+    const std::string message = error_of("[contact]\nfrictoin_deg = 20\n");
+    EXPECT_EQ(message, "cliff.toml: contact.frictoin_deg: unknown key; did you mean "
+                       "'contact.friction_deg'?");
+}
+
+TEST(ScenarioLoader, RejectsUnknownTableWithSuggestion) {
+    const std::string message = error_of("[contacts]\nkn = 5\n");
+    EXPECT_EQ(message, "cliff.toml: contacts: unknown table; did you mean 'contact'?");
+}
+
+TEST(ScenarioLoader, SuggestsTheTableOfAKeyPutInTheWrongOne) {
+    EXPECT_CONTAINS(error_of("[run]\nkn = 5\n"), "cliff.toml: run.kn: unknown key; did you mean "
+                                                 "'contact.kn'?");
+    EXPECT_CONTAINS(error_of("dt = 1e-4\n"), "cliff.toml: dt: unknown key; did you mean 'run.dt'?");
+}
+
+TEST(ScenarioLoader, ListsTheKeysOfTheTableWhenNoKeyIsClose) {
+    EXPECT_EQ(error_of("[run]\nwhatever_this_is = 5\n"),
+              "cliff.toml: run.whatever_this_is: unknown key; the keys of [run] are dt, "
+              "duration, gravity, skin");
+    EXPECT_EQ(error_of("[completely_different]\n"),
+              "cliff.toml: completely_different: unknown table; the tables are run, packing, "
+              "box, contact, output");
+}
+
+TEST(ScenarioLoader, RejectsAStringWhereANumberIsExpected) {
+    EXPECT_EQ(error_of("[contact]\nkn = \"big\"\n"),
+              "cliff.toml: contact.kn: expected a number, got a string (\"big\")");
+}
+
+TEST(ScenarioLoader, RejectsWrongTypesForBooleansStringsAndTables) {
+    EXPECT_EQ(error_of("[box]\nleft = \"yes\"\n"),
+              "cliff.toml: box.left: expected a boolean (true or false), got a string (\"yes\")");
+    EXPECT_EQ(error_of("[packing]\nmethod = 3\n"),
+              "cliff.toml: packing.method: expected a string, got an integer (3)");
+    EXPECT_EQ(error_of("run = 5\n"), "cliff.toml: run: expected a table, got an integer (5)");
+    EXPECT_EQ(error_of("[contact.kn]\nx = 1\n"),
+              "cliff.toml: contact.kn: expected a number, got a table");
+    EXPECT_EQ(error_of("[contact]\nkn = [1, 2]\n"),
+              "cliff.toml: contact.kn: expected a number, got an array");
+}
+
+TEST(ScenarioLoader, AcceptsIntegersForFloatingPointKeys) {
+    const Scenario s = scenario_from_string("[contact]\nkn = 6000000\n", "i.toml");
+    EXPECT_DOUBLE_EQ(s.contact.kn, 6.0e6);
+}
+
+TEST(ScenarioLoader, AcceptsWholeFloatsForIntegerKeysButNoOthers) {
+    const Scenario s = scenario_from_string("[packing]\ncount = 1000.0\nseed = 7e0\n", "w.toml");
+    EXPECT_EQ(s.packing.count, 1000);
+    EXPECT_EQ(s.packing.seed, 7);
+    EXPECT_EQ(error_of("[packing]\nseed = 1.5\n"),
+              "cliff.toml: packing.seed: expected an integer, got 1.5");
+    EXPECT_EQ(error_of("[packing]\ncount = 1e300\n"),
+              "cliff.toml: packing.count: expected an integer, got 1e+300");
+    EXPECT_EQ(error_of("[packing]\ncount = \"ten\"\n"),
+              "cliff.toml: packing.count: expected an integer, got a string (\"ten\")");
+}
+
+TEST(ScenarioLoader, RejectsNanAndInfinityForEveryNumber) {
+    for (const std::string value : {"nan", "inf", "-inf", "+nan"}) {
+        SCOPED_TRACE(value);
+        EXPECT_CONTAINS(error_of("[contact]\nkn = " + value + "\n"),
+                        "cliff.toml: contact.kn: must be a finite number (got ");
+        EXPECT_CONTAINS(error_of("[run]\ngravity = " + value + "\n"),
+                        "cliff.toml: run.gravity: must be a finite number");
+        EXPECT_CONTAINS(error_of("[packing]\nseed = " + value + "\n"),
+                        "cliff.toml: packing.seed: expected an integer, got ");
+    }
+}
+
+TEST(ScenarioLoader, RejectsOutOfRangeValues) {
+    struct Case {
+        std::string toml;
+        std::string message; // after "cliff.toml: "
+    };
+    const std::vector<Case> cases = {
+        {"[run]\ndt = 0", "run.dt: must be > 0 (got 0)"},
+        {"[run]\nduration = -1", "run.duration: must be > 0 (got -1)"},
+        {"[run]\ngravity = -9.81", "run.gravity: must be >= 0 (got -9.81)"},
+        {"[run]\nskin = 0", "run.skin: must be > 0 (got 0)"},
+        {"[packing]\nwidth = 0", "packing.width: must be > 0 (got 0)"},
+        {"[packing]\nheight = -3", "packing.height: must be > 0 (got -3)"},
+        {"[packing]\ncount = -1", "packing.count: must be >= 0 (got -1)"},
+        {"[packing]\ndensity = 0", "packing.density: must be > 0 (got 0)"},
+        {"[packing]\nspacing = -0.1", "packing.spacing: must be >= 0 (got -0.1)"},
+        {"[packing]\nrest_speed = 0", "packing.rest_speed: must be > 0 (got 0)"},
+        {"[packing]\nsettle_time = 0", "packing.settle_time: must be > 0 (got 0)"},
+        {"[packing.radius]\nmean = 0", "packing.radius.mean: must be > 0 (got 0)"},
+        {"[packing.radius]\nstd = -0.01", "packing.radius.std: must be >= 0 (got -0.01)"},
+        {"[packing.radius]\nmin = 0", "packing.radius.min: must be > 0 (got 0)"},
+        {"[packing.radius]\nmax = -1", "packing.radius.max: must be > 0 (got -1)"},
+        {"[box]\nfloor_length = -1", "box.floor_length: must be >= 0 (got -1)"},
+        {"[box]\nfloor_grain_radius = -0.1", "box.floor_grain_radius: must be >= 0 (got -0.1)"},
+        {"[box]\nremove_at = -1", "box.remove_at: must be >= 0 (got -1)"},
+        {"[contact]\nkn = -5", "contact.kn: must be > 0 (got -5)"},
+        {"[contact]\nks = 0", "contact.ks: must be > 0 (got 0)"},
+        {"[contact]\nfriction_deg = 90", "contact.friction_deg: must be in [0, 90) (got 90)"},
+        {"[contact]\nfriction_deg = -1", "contact.friction_deg: must be in [0, 90) (got -1)"},
+        {"[contact]\nrestitution = 0", "contact.restitution: must be in (0, 1] (got 0)"},
+        {"[contact]\nrestitution = 1.5", "contact.restitution: must be in (0, 1] (got 1.5)"},
+        {"[contact]\nviscosity = -1", "contact.viscosity: must be >= 0 (got -1)"},
+        {"[output]\nevery = -0.1", "output.every: must be >= 0 (got -0.1)"},
+        {"[output]\ntimeseries_every = 0", "output.timeseries_every: must be > 0 (got 0)"},
+    };
+    for (const auto &c : cases) {
+        SCOPED_TRACE(c.toml);
+        EXPECT_EQ(error_of(c.toml + "\n"), "cliff.toml: " + c.message);
+    }
+}
+
+TEST(ScenarioLoader, AcceptsTheEdgesOfClosedRanges) {
+    const Scenario s = scenario_from_string(
+        "[contact]\nfriction_deg = 0\nrestitution = 1\nviscosity = 0\n[run]\ngravity = 0\n",
+        "edges.toml");
+    EXPECT_DOUBLE_EQ(s.contact.friction_deg, 0.0);
+    EXPECT_DOUBLE_EQ(s.contact.restitution, 1.0);
+}
+
+TEST(ScenarioLoader, RejectsWordsOutsideTheAllowedSetAndListsThem) {
+    EXPECT_EQ(error_of("[packing]\nmethod = \"grav\"\n"),
+              "cliff.toml: packing.method: must be one of \"gravity\", \"square\", \"hex\", "
+              "\"file\" (got \"grav\")");
+    EXPECT_EQ(error_of("[box]\nfloor = \"smooth\"\n"),
+              "cliff.toml: box.floor: must be one of \"flat\", \"rough\" (got \"smooth\")");
+    EXPECT_EQ(error_of("[box]\nremove = \"both\"\n"),
+              "cliff.toml: box.remove: must be one of \"none\", \"left\", \"right\" (got "
+              "\"both\")");
+}
+
+TEST(ScenarioLoader, RejectsRadiusMinLargerThanMax) {
+    EXPECT_EQ(error_of("[packing.radius]\nmin = 0.2\nmax = 0.1\nmean = 0.15\n"),
+              "cliff.toml: packing.radius.min: radius.min (0.2) is larger than radius.max (0.1)");
+}
+
+TEST(ScenarioLoader, RejectsRadiusMeanOutsideMinAndMax) {
+    EXPECT_EQ(error_of("[packing.radius]\nmean = 0.2\n"),
+              "cliff.toml: packing.radius.mean: radius.mean (0.2) must be within [radius.min, "
+              "radius.max] = [0.05, 0.15]");
+}
+
+TEST(ScenarioLoader, RejectsALatticeSpacingAtWhichDisksOverlap) {
+    EXPECT_EQ(error_of("[packing]\nmethod = \"hex\"\nspacing = 0.15\n"),
+              "cliff.toml: packing.spacing: must be >= 2 * radius.mean = 0.2 for a hex lattice, "
+              "or the disks would overlap (got 0.15)");
+    EXPECT_NO_THROW(scenario_from_string("[packing]\nmethod = \"square\"\nspacing = 0.2\n", "a"));
+    EXPECT_NO_THROW(scenario_from_string("[packing]\nmethod = \"hex\"\nspacing = 0\n", "a"));
+    EXPECT_NO_THROW(scenario_from_string("[packing]\nspacing = 0.15\n", "a")); // gravity
+}
+
+TEST(ScenarioLoader, RequiresAPackingFileForMethodFile) {
+    EXPECT_EQ(error_of("[packing]\nmethod = \"file\"\n"),
+              "cliff.toml: packing.file: is required when packing.method = \"file\"");
+}
+
+TEST(ScenarioLoader, ReportsTheFirstProblemInTheOrderOfTheFile) {
+    EXPECT_CONTAINS(error_of("[run]\nskin = -1\ndt = -1\n"), "cliff.toml: run.skin:");
+    EXPECT_CONTAINS(error_of("[output]\nevery = -1\n[box]\nfloor = \"x\"\n"),
+                    "cliff.toml: output.every:");
+}
+
+TEST(ScenarioLoader, ReportsAMissingFile) {
+    const std::string path = (test_dir() / "missing.toml").string();
+    EXPECT_EQ(load_error_of(path),
+              path + ": cannot read the scenario file (No such file or directory)");
+}
+
+TEST(ScenarioLoader, ReportsADirectoryAsUnreadable) {
+    const std::string path = test_dir().string();
+    EXPECT_EQ(load_error_of(path), path + ": cannot read the scenario file (it is a directory)");
+}
+
+TEST(ScenarioLoader, RefusesFilesLargerThanOneMebibyte) {
+    const std::string big(max_scenario_file_bytes + 10, '#');
+    const std::string path = write_file(test_dir() / "big.toml", big).string();
+    EXPECT_CONTAINS(load_error_of(path), path + ": too large for a scenario file");
+    EXPECT_CONTAINS(error_of(big), "cliff.toml: too large for a scenario file");
+}
+
+TEST(ScenarioLoader, AppliesANumberOverride) {
+    const Scenario s =
+        scenario_from_string("[contact]\nfriction_deg = 15\n", "o.toml",
+                             {"contact.friction_deg=20", "run.dt = 1e-4", "packing.seed=3"});
+    EXPECT_DOUBLE_EQ(s.contact.friction_deg, 20.0);
+    EXPECT_DOUBLE_EQ(s.run.dt, 1e-4);
+    EXPECT_EQ(s.packing.seed, 3);
+}
+
+TEST(ScenarioLoader, AppliesABareStringOverride) {
+    EXPECT_EQ(scenario_from_string("", "o.toml", {"packing.method=hex"}).packing.method, "hex");
+    EXPECT_EQ(scenario_from_string("", "o.toml", {"packing.method=\"square\""}).packing.method,
+              "square");
+    EXPECT_EQ(scenario_from_string("", "o.toml", {"output.dir=2024"}).output.dir, "2024");
+    EXPECT_EQ(scenario_from_string("", "o.toml", {"output.dir="}).output.dir, "");
+}
+
+TEST(ScenarioLoader, AppliesABooleanOverride) {
+    const Scenario s = scenario_from_string("", "o.toml", {"box.right=false", "output.vtk=false"});
+    EXPECT_FALSE(s.box.right);
+    EXPECT_FALSE(s.output.vtk);
+}
+
+TEST(ScenarioLoader, AppliesOverridesAfterTheFileInOrder) {
+    const Scenario s = scenario_from_string("[contact]\nkn = 5e6\nks = 1e6\n", "o.toml",
+                                            {"contact.kn=7e6", "contact.kn=8e6"});
+    EXPECT_DOUBLE_EQ(s.contact.kn, 8e6);
+    EXPECT_DOUBLE_EQ(s.contact.ks, 1e6);
+}
+
+TEST(ScenarioLoader, NamesTheSetKeyInOverrideErrors) {
+    EXPECT_EQ(error_of("", {"contact.kn=abc"}), "--set contact.kn: expected a number, got 'abc'");
+    EXPECT_EQ(error_of("", {"contact.kn=-5"}), "--set contact.kn: must be > 0 (got -5)");
+    EXPECT_EQ(error_of("", {"packing.seed=2.5"}),
+              "--set packing.seed: expected an integer, got 2.5");
+    EXPECT_EQ(error_of("", {"box.left=yes"}),
+              "--set box.left: expected a boolean (true or false), got 'yes'");
+    EXPECT_EQ(error_of("", {"box.left=1"}),
+              "--set box.left: expected a boolean (true or false), got an integer (1)");
+    EXPECT_EQ(error_of("", {"packing.method=dropped"}),
+              "--set packing.method: must be one of \"gravity\", \"square\", \"hex\", \"file\" "
+              "(got \"dropped\")");
+    EXPECT_EQ(error_of("", {"contact.kx=1"}),
+              "--set contact.kx: unknown key; did you mean 'contact.kn'?");
+    EXPECT_EQ(error_of("", {"packing.radius=0.1"}),
+              "--set packing.radius: is a table; set one of its keys, e.g. "
+              "'packing.radius.mean'");
+    EXPECT_CONTAINS(error_of("", {"contact.kn"}), "--set contact.kn: expected key=value");
+    EXPECT_EQ(error_of("", {"contact.kn=1\nx = 2"}),
+              "--set contact.kn: expected a number, got '1\nx = 2'");
+}
+
+TEST(ScenarioLoader, BlamesTheOverrideForACrossKeyConflictItCaused) {
+    EXPECT_EQ(error_of("", {"packing.radius.min=0.2"}),
+              "--set packing.radius.min: radius.min (0.2) is larger than radius.max (0.15)");
+    EXPECT_EQ(error_of("[packing.radius]\nmin = 0.2\nmean = 0.2\nmax = 0.3\n",
+                       {"packing.radius.max=0.1"}),
+              "--set packing.radius.max: packing.radius.min: radius.min (0.2) is larger than "
+              "radius.max (0.1)");
+    EXPECT_EQ(error_of("", {"packing.method=file"}),
+              "--set packing.method: packing.file: is required when packing.method = \"file\"");
+}
+
+TEST(ScenarioLoader, RoundTripsThroughScenarioToToml) {
+    Scenario s;
+    s.run.dt = 0.1 + 0.2; // not the shortest decimal of any literal
+    s.run.duration = 4.0;
+    s.run.gravity = 9.80665;
+    s.packing.method = "square";
+    s.packing.file = "/data/assembly.csv";
+    s.packing.count = 1000;
+    s.packing.seed = -9223372036854775807 - 1;
+    s.packing.spacing = 0.2;
+    s.packing.radius.std = 1e-300;
+    s.box.left = false;
+    s.box.floor = "rough";
+    s.box.remove = "none";
+    s.contact.kn = 1.2345678901234567e7;
+    s.contact.friction_deg = 89.99999999999999;
+    s.output.dir = "runs/\"quoted\" \\ back\tslash";
+    s.output.final_csv = false;
+
+    const std::string text = scenario_to_toml(s);
+    const Scenario back = scenario_from_string(text, "saved.toml");
+    EXPECT_EQ(scenario_to_toml(back), text);
+    EXPECT_EQ(back.run.dt, s.run.dt);
+    EXPECT_EQ(back.run.duration, 4.0);
+    EXPECT_EQ(back.packing.method, "square");
+    EXPECT_EQ(back.packing.file, "/data/assembly.csv");
+    EXPECT_EQ(back.packing.count, 1000);
+    EXPECT_EQ(back.packing.seed, s.packing.seed);
+    EXPECT_EQ(back.packing.radius.std, 1e-300);
+    EXPECT_FALSE(back.box.left);
+    EXPECT_EQ(back.box.floor, "rough");
+    EXPECT_EQ(back.contact.kn, s.contact.kn);
+    EXPECT_EQ(back.contact.friction_deg, s.contact.friction_deg);
+    EXPECT_EQ(back.output.dir, s.output.dir);
+    EXPECT_FALSE(back.output.final_csv);
+}
+
+TEST(ScenarioLoader, WritesEveryKeyOfEveryTable) {
+    const std::string text = scenario_to_toml(Scenario{});
+    for (const std::string table :
+         {"[run]", "[packing]", "[packing.radius]", "[box]", "[contact]", "[output]"}) {
+        EXPECT_CONTAINS(text, "\n" + table + "\n");
+    }
+    for (const std::string line :
+         {"dt = 2e-04", "duration = 4.0", "kn = 6e+06", "method = \"gravity\"", "seed = 1",
+          "left = true", "dir = \"\"", "final_csv = true", "std = 0.015"}) {
+        EXPECT_CONTAINS(text, "\n" + line);
+    }
+}
+
+TEST(ScenarioLoader, ResolvesARelativePackingFileAgainstTheScenarioFolder) {
+    const fs::path dir = test_dir();
+    const fs::path file = write_file(dir / "cases" / "cliff.toml",
+                                     "[packing]\nmethod = \"file\"\nfile = \"assembly.csv\"\n");
+    EXPECT_EQ(load_scenario(file.string()).packing.file, (dir / "cases" / "assembly.csv").string());
+
+    write_file(file, "[packing]\nfile = \"../shared/assembly.csv\"\n");
+    EXPECT_EQ(load_scenario(file.string()).packing.file,
+              (dir / "shared" / "assembly.csv").string());
+
+    write_file(file, "[packing]\nfile = \"/abs/assembly.csv\"\n");
+    EXPECT_EQ(load_scenario(file.string()).packing.file, "/abs/assembly.csv");
+}
+
+TEST(ScenarioLoader, ResolvesAnOverriddenPackingFileAgainstTheWorkingDirectory) {
+    const fs::path dir = test_dir();
+    const fs::path file = write_file(dir / "cases" / "cliff.toml", "");
+    const Scenario s = load_scenario(file.string(), {"packing.file=assembly.csv"});
+    EXPECT_EQ(s.packing.file, (fs::current_path() / "assembly.csv").string());
+}
+
+TEST(ScenarioLoader, KeepsTheResolvedPackingFileThroughARoundTrip) {
+    const fs::path dir = test_dir();
+    const fs::path file =
+        write_file(dir / "cliff.toml", "[packing]\nmethod = \"file\"\nfile = \"a.csv\"\n");
+    const Scenario s = load_scenario(file.string());
+    const fs::path saved =
+        write_file(dir / "runs" / "cliff" / "scenario.toml", scenario_to_toml(s));
+    EXPECT_EQ(load_scenario(saved.string()).packing.file, s.packing.file);
+}
+
+} // namespace
+} // namespace mdem
