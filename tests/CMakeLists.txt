@@ -13,4 +13,5 @@ endfunction()
 
 mdem_add_gtest(mdem_unit_tests unit/*.cpp)
 mdem_add_gtest(mdem_physics_tests physics/*.cpp)
+mdem_add_gtest(mdem_regression_tests regression/*.cpp)
 add_subdirectory(cli)
