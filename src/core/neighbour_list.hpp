@@ -4,6 +4,7 @@
 // two sorted lists. It is rebuilt when a disk has moved more than half the skin.
 #pragma once
 
+#include "core/pair_search.hpp"
 #include "core/particle_store.hpp"
 
 #include <cstdint>
@@ -32,8 +33,9 @@ public:
 private:
     double skin_;
     std::vector<PairContact> pairs_, scratch_;
+    std::vector<IndexPair> found_;
+    PairSearch search_;
     std::vector<double> x_ref_, z_ref_;
-    std::vector<std::uint32_t> cell_start_, cell_items_;
     std::uint64_t rebuilds_ = 0;
 };
 

@@ -61,20 +61,24 @@ void World::initialise() {
     for (auto &s : wall_s_)
         s.assign(particles.size(), 0.0);
     nlist_.rebuild(particles);
+    if (def_.bonds && def_.bond_form_at <= 0.0 && !bonds_.formed())
+        bonds_.form(particles, def_.bond_law);
     initialised_ = true;
 }
 
-// The order of a step: the wall schedule first, so that a wall removed at time t exerts no
-// force at t; then the neighbour list, since contacts need current pairs; forces from a
-// clean slate (contacts, then walls, both read the same positions and velocities at t);
+// The order of a step: the schedule first (walls removed, bonds formed at time t), so that
+// a wall removed at t exerts no force at t; then the neighbour list, since contacts need
+// current pairs; forces from a clean slate: contacts, walls, then bonds with their break
+// checks (all read the same positions and velocities at t; eq. 12 sums the structures);
 // then one semi-implicit Euler update to t + dt.
 void World::step() {
     if (!initialised_)
         throw std::logic_error("World::step called before initialise()");
     auto &sec = profile_.seconds;
+    events_.clear();
     {
         StageTimer t(profiling, sec[0]);
-        apply_wall_schedule();
+        apply_schedule();
     }
     {
         StageTimer t(profiling, sec[1]);
@@ -94,6 +98,11 @@ void World::step() {
     }
     {
         StageTimer t(profiling, sec[5]);
+        if (bonds_.formed())
+            bonds_.compute(particles, time_, bonds_breakable, events_);
+    }
+    {
+        StageTimer t(profiling, sec[6]);
         integrate();
     }
     ++steps_;
@@ -102,12 +111,15 @@ void World::step() {
         deactivate_fallen();
 }
 
-void World::apply_wall_schedule() {
-    // A removal scheduled at time `at` takes effect at the first step that starts at or
+void World::apply_schedule() {
+    // An event scheduled at time `at` takes effect at the first step that starts at or
     // after `at` (with a tolerance of half a step against rounding of the clock).
+    const double now = time_ + 0.5 * def_.dt;
     for (const auto &r : def_.removals)
-        if (time_ + 0.5 * def_.dt >= r.at)
+        if (now >= r.at)
             wall_on_[static_cast<std::size_t>(r.wall)] = false;
+    if (def_.bonds && !bonds_.formed() && now >= def_.bond_form_at)
+        bonds_.form(particles, def_.bond_law);
 }
 
 void World::clear_forces() {
@@ -307,16 +319,13 @@ double stable_dt_damped_oscillator(double w2, double gamma) {
     return 2.0 * (std::sqrt(gamma * gamma + w2) - gamma) / w2;
 }
 
-void SpringRow::add(const ContactLaw &law, double inv_mi, double inv_mj) {
+void SpringRow::add(double k, double zeta, double inv_mi, double inv_mj) {
     // Gershgorin bound on the mass-normalised stiffness and damping matrices: a spring k
     // between disks i and j contributes k (1/m_i + 1/sqrt(m_i m_j)) to disk i's row.
-    // The tangential spring acts at the rim, where a disk's compliance is 3/m (1/m + r^2/I),
-    // so a contact counts max(kn, 3 ks).
-    const double k = std::max(law.kn, 3.0 * law.ks);
     const double row = inv_mi + std::sqrt(inv_mi * inv_mj);
     const double meff = 1.0 / (inv_mi + inv_mj);
     w2 += k * row;
-    gamma += law.zeta * std::sqrt(k * meff) * row; // c = 2 zeta sqrt(k m*), gamma = c row / 2
+    gamma += zeta * std::sqrt(k * meff) * row; // c = 2 zeta sqrt(k m*), gamma = c row / 2
     ++springs;
 }
 
@@ -329,7 +338,7 @@ double stable_dt_estimate(const ContactLaw &law, double radius, double density,
     const double inv_m = 1.0 / (std::numbers::pi * radius * radius * density);
     SpringRow row;
     for (std::size_t k = 0; k < neighbours; ++k)
-        row.add(law, inv_m, inv_m);
+        row.add_contact(law, inv_m, inv_m);
     return row.stable_dt();
 }
 
@@ -345,9 +354,16 @@ StabilityLimit stability_limit(const World &world, double gap) {
         if (dx * dx + dz * dz > rs * rs)
             continue;
         if (!p.fixed[pc.i])
-            rows[pc.i].add(law, p.inv_m[pc.i], p.inv_m[pc.j]);
+            rows[pc.i].add_contact(law, p.inv_m[pc.i], p.inv_m[pc.j]);
         if (!p.fixed[pc.j])
-            rows[pc.j].add(law, p.inv_m[pc.j], p.inv_m[pc.i]);
+            rows[pc.j].add_contact(law, p.inv_m[pc.j], p.inv_m[pc.i]);
+    }
+    // A bond is two undamped springs, normal and tangential, in orthogonal directions.
+    const BondLaw &bl = world.bonds().law();
+    const double k_bond = std::max(bl.kcn, bl.kcs);
+    for (const Bond &b : world.bonds().bonds()) {
+        rows[b.i].add(k_bond, 0.0, p.inv_m[b.i], p.inv_m[b.j]);
+        rows[b.j].add(k_bond, 0.0, p.inv_m[b.j], p.inv_m[b.i]);
     }
     StabilityLimit out;
     for (std::size_t i = 0; i < n; ++i) {
@@ -364,7 +380,7 @@ StabilityLimit stability_limit(const World &world, double gap) {
         walls = std::max<std::size_t>(walls, 1);
         const std::size_t contacts = rows[i].springs;
         for (std::size_t k = 0; k < walls; ++k)
-            rows[i].add(law, p.inv_m[i], 0.0);
+            rows[i].add_contact(law, p.inv_m[i], 0.0);
         const double h = rows[i].stable_dt();
         if (h < out.dt) {
             out.dt = h;

@@ -3,10 +3,12 @@
 // opens a file or prints: callers read its state and write what they need.
 #pragma once
 
+#include "core/bond_network.hpp"
 #include "core/contact_law.hpp"
 #include "core/neighbour_list.hpp"
 #include "core/particle_store.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -41,13 +43,17 @@ struct WorldDef {
     double skin = 0.025;         // m: neighbour-list skin
     BoxDef box;
     std::vector<WallRemoval> removals;
+    // Secondary structure: formed at bond_form_at (s) when enabled.
+    bool bonds = false;
+    BondLaw bond_law;
+    double bond_form_at = 0.0;
 };
 
 // Seconds spent in each stage of step(), summed over the run.
 struct StageProfile {
-    static constexpr std::size_t count = 6;
+    static constexpr std::size_t count = 7;
     static constexpr std::array<const char *, count> names = {
-        "walls_schedule", "neighbours", "clear_forces", "contacts", "walls", "integrate"};
+        "schedule", "neighbours", "clear_forces", "contacts", "walls", "bonds", "integrate"};
     std::array<double, count> seconds{};
 };
 
@@ -75,12 +81,18 @@ public:
     std::size_t lost_count() const { return lost_; }
 
     const NeighbourList &neighbours() const { return nlist_; }
+    const BondNetwork &bonds() const { return bonds_; }
+    BondNetwork &bonds() { return bonds_; }
+    // Bonds break only while this is true (false during a stabilising stage).
+    bool bonds_breakable = true;
+    // The bonds that broke in the last step; cleared at the start of each step.
+    const std::vector<CrackEvent> &step_events() const { return events_; }
 
     bool profiling = false;
     const StageProfile &profile() const { return profile_; }
 
 private:
-    void apply_wall_schedule();
+    void apply_schedule();
     void clear_forces();
     void compute_contacts();
     void compute_walls();
@@ -89,6 +101,8 @@ private:
 
     WorldDef def_;
     NeighbourList nlist_;
+    BondNetwork bonds_;
+    std::vector<CrackEvent> events_;
     std::array<bool, wall_count> wall_on_{};
     // Tangential spring force of each disk against each wall (N), the wall contact history.
     std::array<std::vector<double>, wall_count> wall_s_;
@@ -116,8 +130,14 @@ double stable_dt_damped_oscillator(double w2, double gamma);
 struct SpringRow {
     double w2 = 0.0, gamma = 0.0;
     std::size_t springs = 0;
-    // A contact between a disk of inverse mass inv_mi and a body of inv_mj (0: a wall).
-    void add(const ContactLaw &law, double inv_mi, double inv_mj);
+    // A spring k (N/m) with damping ratio zeta between a disk of inverse mass inv_mi and a
+    // body of inv_mj (0: a wall).
+    void add(double k, double zeta, double inv_mi, double inv_mj);
+    // A contact of the primary structure: the tangential spring acts at the rim, where a
+    // disk's compliance is 3/m (1/m + r^2/I), so it counts as max(kn, 3 ks).
+    void add_contact(const ContactLaw &law, double inv_mi, double inv_mj) {
+        add(std::max(law.kn, 3.0 * law.ks), law.zeta, inv_mi, inv_mj);
+    }
     double stable_dt() const;
 };
 
@@ -127,8 +147,8 @@ double stable_dt_estimate(const ContactLaw &law, double radius, double density,
                           std::size_t neighbours);
 
 // The limit over all mobile disks of the world in its current state: every pair closer than
-// contact (plus a relative gap `gap`), every wall it touches, and at least one contact with
-// an immovable body per disk, since every disk lands on something.
+// contact (plus a relative gap `gap`), every wall it touches, at least one contact with an
+// immovable body per disk, since every disk lands on something, and every bond.
 StabilityLimit stability_limit(const World &world, double gap = 1.0e-3);
 
 } // namespace mdem

@@ -146,6 +146,7 @@ Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bo
     Scenario deposit = s;
     deposit.box.left = deposit.box.right = deposit.box.bottom = true;
     deposit.box.remove = "none";
+    deposit.bonds.enabled = false;
     WorldDef def = world_def(deposit);
     World w(def);
     if (s.box.floor == "rough")
@@ -240,6 +241,10 @@ WorldDef world_def(const Scenario &s) {
     d.box.left = s.box.left;
     d.box.right = s.box.right;
     d.box.bottom = s.box.bottom;
+    d.bonds = s.bonds.enabled;
+    d.bond_law = BondLaw::make(s.bonds.kcn, s.bonds.kcs, s.bonds.dcr1, s.bonds.dcr2,
+                               s.bonds.cohesion, s.bonds.friction_deg);
+    d.bond_form_at = s.bonds.form_at;
     if (s.box.remove == "left")
         d.removals.push_back({WallId::left, s.box.remove_at});
     else if (s.box.remove == "right")

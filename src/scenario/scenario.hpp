@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace mdem {
 
@@ -53,6 +54,26 @@ struct ContactSpec {
     double viscosity = 0.0;     // N s/m, global viscous damping on each disk
 };
 
+// The secondary structure (the paper's eqs. 1-16): breakable springs between near pairs.
+struct BondSpec {
+    bool enabled = false;
+    double dcr1 = 1.2;          // eq. 1: bond pairs with (r_i + r_j) * dcr1 >= R_ij
+    double dcr2 = 1.02;         // eq. 14: tensile break when |b| >= dcr2 |d|
+    double kcn = 1.2e6;         // N/m, normal spring (eq. 8)
+    double kcs = 1.0e6;         // N/m, tangential spring (eq. 9)
+    double cohesion = 1000.0;   // N, C_DEM of eqs. 15-16
+    double friction_deg = 11.0; // deg, phi of eq. 15
+    double form_at = 0.0;       // s: when the bonds are formed
+};
+
+// A recording point, as an accelerometer in a shaking-table model: one disk, given by its
+// id, or the disk whose centre is nearest to (x, z) when the run starts.
+struct ProbeSpec {
+    std::int64_t id = -1; // >= 0: this disk
+    double x = 0.0, z = 0.0; // m, used when id < 0
+    std::int64_t every = 1;  // steps between records
+};
+
 struct OutputSpec {
     std::string dir;                // empty: runs/<scenario name>
     double every = 0.1;             // s between VTK snapshots; 0 = none
@@ -60,6 +81,7 @@ struct OutputSpec {
     bool vtk = true;
     bool timeseries = true;
     bool final_csv = true;
+    std::int64_t block_min_size = 10; // disks: smaller pieces are not counted as blocks
 };
 
 struct Scenario {
@@ -69,6 +91,8 @@ struct Scenario {
     PackingSpec packing;
     BoxSpec box;
     ContactSpec contact;
+    BondSpec bonds;
+    std::vector<ProbeSpec> probes; // [[probe]]
     OutputSpec output;
 };
 

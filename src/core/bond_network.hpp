@@ -1,0 +1,109 @@
+// BondNetwork is the paper's secondary structure: a breakable spring between every near pair
+// of disks (eq. 1), each remembering its vector d at formation (eq. 3) as its neutral length
+// and direction. Forces follow eqs. 4-10 exactly (no torque); breaking follows eqs. 14-16 and
+// is permanent. Bonds are stored flat, sorted by (i, j); a bond that breaks is flagged in the
+// force pass and removed by compact() at the end of the stage, never mid-loop.
+#pragma once
+
+#include "core/pair_search.hpp"
+#include "core/particle_store.hpp"
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace mdem {
+
+enum class BreakMode : std::uint8_t { none = 0, tension = 1, shear = 2 };
+
+// The law of one bond: value type, parameters in SI units, pure functions.
+struct BondLaw {
+    double kcn = 1.2e6;   // normal spring, N/m (eq. 8)
+    double kcs = 1.0e6;   // tangential spring, N/m (eq. 9)
+    double dcr1 = 1.2;    // closeness coefficient (eq. 1)
+    double dcr2 = 1.02;   // fracture strain coefficient (eq. 14)
+    double c_dem = 1000;  // cohesion as a force, N (eqs. 15-16)
+    double tan_phi = 0.0; // friction of the shear criterion (eq. 15)
+
+    static BondLaw make(double kcn, double kcs, double dcr1, double dcr2, double c_dem,
+                        double friction_deg);
+
+    struct Result {
+        double fx, fz;    // force on I from J (N), eq. 10; J gets the opposite
+        double en;        // signed normal force k_cn (|b| - |d|), N: > 0 in tension
+        double es;        // |e_cs|, N
+        BreakMode broken; // the criterion met at this state, if any
+    };
+
+    // Eqs. 4-10 and 14-16 for the current relative vector b = x_j - x_i and the bond's d.
+    Result evaluate(double bx, double bz, double dx, double dz, double dlen) const {
+        const double blen = std::sqrt(bx * bx + bz * bz);
+        const double stretch = blen - dlen;    // |b| - |d|
+        const double ux = stretch * bx / blen; // C_un, eq. 6
+        const double uz = stretch * bz / blen;
+        const double sx = (bx - dx) - ux; // C_us = C_u - C_un, eqs. 5, 7
+        const double sz = (bz - dz) - uz;
+        const double fx = kcn * ux + kcs * sx; // e_cn + e_cs, eqs. 8-10
+        const double fz = kcn * uz + kcs * sz;
+        const double en = kcn * stretch;
+        const double es = kcs * std::sqrt(sx * sx + sz * sz);
+        BreakMode mode = BreakMode::none;
+        if (blen >= dcr2 * dlen)
+            mode = BreakMode::tension;                                // eq. 14
+        else if (stretch < 0.0 ? es >= c_dem + std::abs(en) * tan_phi // eq. 15, compression
+                               : es >= c_dem)                         // eq. 16, tension
+            mode = BreakMode::shear;
+        return {fx, fz, en, es, mode};
+    }
+};
+
+struct Bond {
+    std::uint32_t i, j; // storage indices, i < j
+    double dx, dz;      // d, the vector from I to J at formation (m), eq. 3
+    double dlen;        // |d| (m)
+};
+
+struct CrackEvent {
+    double time;             // s
+    std::int64_t id_i, id_j; // stable ids of the pair
+    double x, z;             // midpoint of the pair when it broke (m)
+    BreakMode mode;
+};
+
+class BondNetwork {
+public:
+    // Forms a bond between every pair of mobile disks with (r_i + r_j) dcr1 >= R_ij (eq. 1),
+    // replacing any existing bonds. Returns the number formed.
+    std::size_t form(const ParticleStore &p, const BondLaw &law);
+    // Sets every bond's d to the current relative vector: the network becomes passive again.
+    void rereference(const ParticleStore &p);
+
+    // Adds the bond forces to p.fx, p.fz; appends a CrackEvent for each bond that breaks at
+    // this state and removes it. A broken bond exerts no force in the step it breaks.
+    // With `breakable` false, nothing breaks (stabilising stages).
+    void compute(ParticleStore &p, double time, bool breakable, std::vector<CrackEvent> &events);
+
+    const std::vector<Bond> &bonds() const { return bonds_; }
+    const BondLaw &law() const { return law_; }
+    void set_law(const BondLaw &law) { law_ = law; }
+    bool formed() const { return formed_; }
+    std::size_t formed_count() const { return formed_count_; }
+    std::size_t tension_breaks() const { return tension_; }
+    std::size_t shear_breaks() const { return shear_; }
+
+    // Restores a saved network (checkpoints, tests).
+    void restore(std::vector<Bond> bonds, const BondLaw &law, std::size_t formed_count,
+                 std::size_t tension, std::size_t shear);
+
+private:
+    BondLaw law_;
+    std::vector<Bond> bonds_;
+    std::vector<std::uint8_t> broken_;
+    std::vector<IndexPair> candidates_;
+    PairSearch search_;
+    bool formed_ = false;
+    std::size_t formed_count_ = 0, tension_ = 0, shear_ = 0;
+};
+
+} // namespace mdem

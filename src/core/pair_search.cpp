@@ -1,0 +1,75 @@
+#include "core/pair_search.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+namespace mdem {
+
+void PairSearch::find(const ParticleStore &p, double factor, double pad,
+                      std::vector<IndexPair> &out) {
+    out.clear();
+    const std::size_t n = p.size();
+    double xmin = 1e300, xmax = -1e300, zmin = 1e300, zmax = -1e300, rmax = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!p.active[i])
+            continue;
+        xmin = std::min(xmin, p.x[i]);
+        xmax = std::max(xmax, p.x[i]);
+        zmin = std::min(zmin, p.z[i]);
+        zmax = std::max(zmax, p.z[i]);
+        rmax = std::max(rmax, p.r[i]);
+    }
+    if (rmax == 0.0)
+        return;
+    double h = 2.0 * rmax * factor + pad;
+    // Keep the grid no larger than a few cells per disk, whatever the spread of the disks.
+    const double max_cells = 4.0 * static_cast<double>(n) + 16.0;
+    while (((xmax - xmin) / h + 1.0) * ((zmax - zmin) / h + 1.0) > max_cells)
+        h *= 1.5;
+    const auto nx = static_cast<std::size_t>((xmax - xmin) / h) + 1;
+    const auto nz = static_cast<std::size_t>((zmax - zmin) / h) + 1;
+    const std::size_t cells = nx * nz;
+    cell_of_.assign(n, 0);
+    cell_start_.assign(cells + 1, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!p.active[i])
+            continue;
+        const auto cx = std::min(static_cast<std::size_t>((p.x[i] - xmin) / h), nx - 1);
+        const auto cz = std::min(static_cast<std::size_t>((p.z[i] - zmin) / h), nz - 1);
+        cell_of_[i] = static_cast<std::uint32_t>(cz * nx + cx);
+        ++cell_start_[cell_of_[i] + 1];
+    }
+    for (std::size_t c = 0; c < cells; ++c)
+        cell_start_[c + 1] += cell_start_[c];
+    cell_items_.assign(cell_start_[cells], 0);
+    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i)
+        if (p.active[i])
+            cell_items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!p.active[i])
+            continue;
+        const std::size_t cx = cell_of_[i] % nx, cz = cell_of_[i] / nx;
+        for (std::size_t bz = (cz > 0 ? cz - 1 : 0); bz <= std::min(cz + 1, nz - 1); ++bz) {
+            for (std::size_t bx = (cx > 0 ? cx - 1 : 0); bx <= std::min(cx + 1, nx - 1); ++bx) {
+                const std::size_t b = bz * nx + bx;
+                for (std::uint32_t k = cell_start_[b]; k < cell_start_[b + 1]; ++k) {
+                    const std::uint32_t j = cell_items_[k];
+                    if (j <= i || (p.fixed[i] && p.fixed[j]))
+                        continue;
+                    const double dx = p.x[j] - p.x[i];
+                    const double dz = p.z[j] - p.z[i];
+                    const double reach = factor * (p.r[i] + p.r[j]) + pad;
+                    if (dx * dx + dz * dz <= reach * reach)
+                        out.push_back({static_cast<std::uint32_t>(i), j});
+                }
+            }
+        }
+    }
+    std::sort(out.begin(), out.end(), [](const IndexPair &a, const IndexPair &b) {
+        return a.i != b.i ? a.i < b.i : a.j < b.j;
+    });
+}
+
+} // namespace mdem

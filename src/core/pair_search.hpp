@@ -1,0 +1,27 @@
+// Finds every pair of active disks whose centres are closer than factor * (r_i + r_j) + pad,
+// with a uniform cell grid. Used by the neighbour list (factor 1, pad = skin) and by bond
+// formation (factor = DCR1). Pairs come out sorted by (i, j), i < j; pairs of two fixed
+// disks are left out.
+#pragma once
+
+#include "core/particle_store.hpp"
+
+#include <cstdint>
+#include <vector>
+
+namespace mdem {
+
+struct IndexPair {
+    std::uint32_t i, j;
+};
+
+class PairSearch {
+public:
+    // Appends the pairs to `out` (cleared first).
+    void find(const ParticleStore &p, double factor, double pad, std::vector<IndexPair> &out);
+
+private:
+    std::vector<std::uint32_t> cell_start_, cell_items_, fill_, cell_of_;
+};
+
+} // namespace mdem
