@@ -1,5 +1,6 @@
 // The mdem command line: parses options with CLI11 and hands them to the commands.
 #include "mdem/version.hpp"
+#include "params_command.hpp"
 #include "run_driver.hpp"
 
 #include <CLI/CLI.hpp>
@@ -42,12 +43,17 @@ int main(int argc, char **argv) {
     pack_cmd->add_flag("--overwrite", pack.overwrite, "Replace an existing file");
     pack_cmd->add_flag("-q,--quiet", pack.quiet, "Print nothing but errors");
 
+    int params_exit = 0; // set by the params subcommand's callback during parse
+    auto *params_cmd = mdem::app::add_params_command(cli, params_exit);
+
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError &e) {
         const int code = cli.exit(e);
         return code == 0 ? 0 : 2;
     }
+    if (params_cmd->parsed())
+        return params_exit;
     if (run_cmd->parsed())
         return mdem::app::run_command(run);
     return mdem::app::pack_command(pack);

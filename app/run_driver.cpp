@@ -1,9 +1,10 @@
 #include "run_driver.hpp"
 
+#include "recorder.hpp"
+
 #include "analysis/deposit.hpp"
 #include "io/assembly_csv.hpp"
 #include "io/atomic_file.hpp"
-#include "io/vtk_writer.hpp"
 #include "mdem/version.hpp"
 #include "scenario/builder.hpp"
 #include "scenario/scenario_loader.hpp"
@@ -64,13 +65,6 @@ std::string fixed(double v, int digits) {
     return o.str();
 }
 
-std::string num(double v) {
-    std::ostringstream o;
-    o.precision(17);
-    o << v;
-    return o.str();
-}
-
 double floor_level(const Scenario &s) {
     if (s.box.floor != "rough")
         return 0.0;
@@ -103,26 +97,6 @@ void prepare_run_dir(const fs::path &dir, bool overwrite) {
     fs::remove_all(dir);
 }
 
-struct Outputs {
-    fs::path dir;
-    std::vector<std::pair<double, std::string>> frames;
-    std::string timeseries = "time,kinetic_energy,contacts,max_speed,runout,lost\n";
-};
-
-void write_snapshot(Outputs &o, const World &w) {
-    char name[64];
-    std::snprintf(name, sizeof name, "particles_%06zu.vtp", o.frames.size());
-    write_file_atomic(o.dir / "snapshots" / name, particles_to_vtp(w.particles, w.time()));
-    o.frames.emplace_back(w.time(), std::string("snapshots/") + name);
-    write_file_atomic(o.dir / "particles.pvd", pvd_collection(o.frames));
-}
-
-void add_timeseries_row(Outputs &o, const World &w, double level) {
-    o.timeseries += num(w.time()) + "," + num(w.kinetic_energy()) + "," +
-                    std::to_string(w.contact_count()) + "," + num(w.max_speed()) + "," +
-                    num(runout(w.particles, level)) + "," + std::to_string(w.lost_count()) + "\n";
-}
-
 int report_error(const std::exception &e) {
     std::cerr << "mdem: error: " << e.what() << "\n";
     return 2;
@@ -147,6 +121,7 @@ int run_command(const RunOptions &opt) {
     Progress progress(!opt.quiet);
     Assembly assembly;
     std::optional<BuiltWorld> built;
+    std::vector<std::size_t> probes;
     try {
         assembly = make_assembly(
             s,
@@ -157,6 +132,7 @@ int run_command(const RunOptions &opt) {
             opt.force);
         progress.done();
         built.emplace(build_world(s, assembly, opt.force));
+        probes = resolve_probes(s, built->world);
         prepare_run_dir(dir, opt.overwrite);
     } catch (const std::exception &e) {
         progress.done();
@@ -169,32 +145,18 @@ int run_command(const RunOptions &opt) {
 
     const double dt = s.run.dt;
     const auto total = static_cast<std::uint64_t>(std::llround(s.run.duration / dt));
-    const auto every_steps = [&](double every) -> std::uint64_t {
-        return every > 0.0 ? std::max<std::uint64_t>(
-                                 1, static_cast<std::uint64_t>(std::llround(every / dt)))
-                           : 0;
-    };
-    const std::uint64_t snap_every = s.output.vtk ? every_steps(s.output.every) : 0;
-    const std::uint64_t ts_every = s.output.timeseries ? every_steps(s.output.timeseries_every) : 0;
     const double level = floor_level(s);
 
-    Outputs out;
-    out.dir = dir;
     try {
         fs::create_directories(dir / "snapshots");
         write_file_atomic(dir / "scenario.toml", resolved_scenario(s));
-        if (snap_every)
-            write_snapshot(out, w);
-        if (ts_every)
-            add_timeseries_row(out, w, level);
+        Recorder rec(dir, s, probes);
+        rec.start(w);
 
         const auto t0 = std::chrono::steady_clock::now();
         for (std::uint64_t k = 1; k <= total; ++k) {
             w.step();
-            if (snap_every && k % snap_every == 0)
-                write_snapshot(out, w);
-            if (ts_every && k % ts_every == 0)
-                add_timeseries_row(out, w, level);
+            rec.after_step(w);
             if ((k & 255U) == 0) {
                 const double el =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -208,10 +170,9 @@ int run_command(const RunOptions &opt) {
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+        rec.finish(w);
         if (s.output.final_csv)
             write_file_atomic(dir / "final.csv", assembly_to_csv(assembly_from_store(w.particles)));
-        if (ts_every)
-            write_file_atomic(dir / "timeseries.csv", out.timeseries);
 
         const SurfaceFit fit = deposit_angle(w.particles, level);
         const auto n = w.particles.mobile_count();
@@ -229,6 +190,13 @@ int run_command(const RunOptions &opt) {
                             {"x_to", fit.x_to},
                             {"columns", fit.points},
                             {"height_max", fit.height_max}};
+        const BlockStats blocks = rec.blocks(w);
+        j["bonds_formed"] = w.bonds().formed_count();
+        j["bonds_intact"] = w.bonds().bonds().size();
+        j["cracks_tension"] = w.bonds().tension_breaks();
+        j["cracks_shear"] = w.bonds().shear_breaks();
+        j["blocks"] = w.bonds().formed() ? blocks.blocks : 0;
+        j["largest_block_fraction"] = w.bonds().formed() ? blocks.largest_fraction : 0.0;
         j["contacts"] = w.contact_count();
         j["lost"] = w.lost_count();
         j["floor"] = s.box.floor;

@@ -288,4 +288,48 @@ BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force) {
     return out;
 }
 
+std::vector<std::size_t> resolve_probes(const Scenario &s, const World &w) {
+    const auto &p = w.particles;
+    double top = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (!p.fixed[i])
+            top = std::max(top, p.z[i] + p.r[i]);
+    std::vector<std::size_t> out;
+    for (std::size_t k = 0; k < s.probes.size(); ++k) {
+        const ProbeSpec &pr = s.probes[k];
+        const std::string key = where(s) + ": probe[" + std::to_string(k + 1) + "]: ";
+        std::size_t best = SIZE_MAX;
+        if (pr.id >= 0) {
+            for (std::size_t i = 0; i < p.size(); ++i)
+                if (!p.fixed[i] && p.id[i] == pr.id)
+                    best = i;
+            if (best == SIZE_MAX)
+                throw BuildError(key + "id: no disk has id " + std::to_string(pr.id) + " (the " +
+                                 std::to_string(p.mobile_count()) + " disks have ids 0 to " +
+                                 std::to_string(p.mobile_count() - 1) + ")");
+        } else {
+            const double x_end = s.packing.width + s.box.floor_length;
+            if (pr.x < 0.0 || pr.x > x_end || pr.z < 0.0 || pr.z > top)
+                throw BuildError(key + "(" + fmt(pr.x) + ", " + fmt(pr.z) +
+                                 ") lies outside the domain (x in [0, " + fmt(x_end) +
+                                 "] m, z in [0, " + fmt(top) + "] m)");
+            double best_d2 = 1e300;
+            for (std::size_t i = 0; i < p.size(); ++i) {
+                if (p.fixed[i])
+                    continue;
+                const double d2 =
+                    (p.x[i] - pr.x) * (p.x[i] - pr.x) + (p.z[i] - pr.z) * (p.z[i] - pr.z);
+                if (d2 < best_d2) {
+                    best_d2 = d2;
+                    best = i;
+                }
+            }
+            if (best == SIZE_MAX)
+                throw BuildError(key + "the scenario has no disks");
+        }
+        out.push_back(best);
+    }
+    return out;
+}
+
 } // namespace mdem

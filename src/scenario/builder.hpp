@@ -45,4 +45,9 @@ struct BuiltWorld {
 };
 BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force = false);
 
+// The storage index of each [[probe]]'s disk: the disk with the given id, or the disk whose
+// centre is nearest to (x, z). A probe outside the domain (left of the box, beyond the end of
+// the floor, below it, or above the packing's top) or naming no disk is refused.
+std::vector<std::size_t> resolve_probes(const Scenario &s, const World &w);
+
 } // namespace mdem

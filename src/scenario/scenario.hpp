@@ -69,7 +69,7 @@ struct BondSpec {
 // A recording point, as an accelerometer in a shaking-table model: one disk, given by its
 // id, or the disk whose centre is nearest to (x, z) when the run starts.
 struct ProbeSpec {
-    std::int64_t id = -1; // >= 0: this disk
+    std::int64_t id = -1;    // >= 0: this disk
     double x = 0.0, z = 0.0; // m, used when id < 0
     std::int64_t every = 1;  // steps between records
 };

@@ -1,7 +1,9 @@
 // The scenario format is one table of key descriptors (keys()): the key path, which is also the
 // member path in Scenario, its unit and its rule (range, allowed words, or file path). Reading,
 // checking, `--set` overrides, error messages and writing back all walk that table, so a new
-// key is one line there. Checks that involve several keys are in cross_checks().
+// key is one line there. Checks that involve several keys are in cross_checks(). An array of
+// tables ([[probe]]) is one ArrayDesc in arrays(): its own key table for one entry, and a check
+// of the whole entry.
 #include "scenario/scenario_loader.hpp"
 
 #include <toml++/toml.h>
@@ -142,30 +144,36 @@ Rule file_path() {
     return Rule{std::nullopt, std::nullopt, {}, true};
 }
 
-template <class T> using Accessor = T &(*)(Scenario &);
-using AnyAccessor =
-    std::variant<Accessor<double>, Accessor<std::int64_t>, Accessor<bool>, Accessor<std::string>>;
+// A key's value inside its Root: the Scenario, or one entry of an array of tables.
+template <class Root, class T> using Accessor = T &(*)(Root &);
+template <class Root>
+using AnyAccessor = std::variant<Accessor<Root, double>, Accessor<Root, std::int64_t>,
+                                 Accessor<Root, bool>, Accessor<Root, std::string>>;
 
-struct KeyDesc {
-    std::string_view path; // "contact.kn": table path, dot, key
+template <class Root> struct BasicKeyDesc {
+    std::string_view path; // "contact.kn": table path, dot, key ("every" in an array entry)
     std::string_view unit; // written as a comment by scenario_to_toml
-    AnyAccessor get;
+    AnyAccessor<Root> get;
     Rule rule;
 
     std::string_view table() const { return path.substr(0, path.rfind('.')); }
     std::string_view leaf() const { return path.substr(path.rfind('.') + 1); }
 };
 
-template <class Get>
-KeyDesc make_key(std::string_view path, std::string_view unit, Get get, Rule rule) {
-    using T = std::remove_reference_t<std::invoke_result_t<Get, Scenario &>>;
-    return KeyDesc{path, unit, AnyAccessor{static_cast<Accessor<T>>(get)}, std::move(rule)};
+using KeyDesc = BasicKeyDesc<Scenario>;
+
+template <class Root, class Get>
+BasicKeyDesc<Root> make_key(std::string_view path, std::string_view unit, Get get, Rule rule) {
+    using T = std::remove_reference_t<std::invoke_result_t<Get, Root &>>;
+    return BasicKeyDesc<Root>{path, unit, AnyAccessor<Root>{static_cast<Accessor<Root, T>>(get)},
+                              std::move(rule)};
 }
 
 // The key path is the member path, spelled once.
 // clang-format off
-#define MDEM_KEY(member, unit, rule) \
-    make_key(#member, unit, [](Scenario &s) -> auto & { return s.member; }, rule)
+#define MDEM_KEY_OF(Root, member, unit, rule) \
+    make_key<Root>(#member, unit, [](Root &s) -> auto & { return s.member; }, rule)
+#define MDEM_KEY(member, unit, rule) MDEM_KEY_OF(Scenario, member, unit, rule)
 // clang-format on
 
 // Every key of the format. The keys of one table are together, a table's own keys come before
@@ -207,17 +215,100 @@ const std::vector<KeyDesc> &keys() {
         MDEM_KEY(contact.restitution, "", open_closed(0, 1)),
         MDEM_KEY(contact.viscosity, "N s/m", ge(0)),
 
+        MDEM_KEY(bonds.enabled, "", any()),
+        MDEM_KEY(bonds.dcr1, "", ge(1)),
+        MDEM_KEY(bonds.dcr2, "", gt(1)),
+        MDEM_KEY(bonds.kcn, "N/m", gt(0)),
+        MDEM_KEY(bonds.kcs, "N/m", gt(0)),
+        MDEM_KEY(bonds.cohesion, "N", ge(0)),
+        MDEM_KEY(bonds.friction_deg, "deg", closed_open(0, 90)),
+        MDEM_KEY(bonds.form_at, "s", ge(0)),
+
         MDEM_KEY(output.dir, "", any()),
         MDEM_KEY(output.every, "s", ge(0)),
         MDEM_KEY(output.timeseries_every, "s", gt(0)),
         MDEM_KEY(output.vtk, "", any()),
         MDEM_KEY(output.timeseries, "", any()),
         MDEM_KEY(output.final_csv, "", any()),
+        MDEM_KEY(output.block_min_size, "disks", ge(1)),
     };
     return table;
 }
 
+// An array of tables: a top-level key whose entries are each one Item, read with the keys of
+// `keys` (paths relative to the entry) and then checked as a whole.
+template <class Item> struct ArrayDesc {
+    std::string_view name;   // "probe", written [[probe]]
+    std::string_view plural; // "probes", for messages
+    std::vector<Item> &(*items)(Scenario &);
+    std::vector<BasicKeyDesc<Item>> keys;
+    // The problem with one entry, given the keys it sets; nothing when it is fine.
+    std::optional<std::string> (*check)(const std::vector<std::string_view> &given);
+    // Whether scenario_to_toml writes the key `leaf` of `item` (the keys of its form).
+    bool (*writes)(const Item &item, std::string_view leaf);
+};
+
+bool contains(const std::vector<std::string_view> &words, std::string_view word) {
+    return std::find(words.begin(), words.end(), word) != words.end();
+}
+
+const ArrayDesc<ProbeSpec> &probe_array() {
+    static const ArrayDesc<ProbeSpec> desc = {
+        "probe",
+        "probes",
+        [](Scenario &s) -> std::vector<ProbeSpec> & { return s.probes; },
+        {
+            MDEM_KEY_OF(ProbeSpec, id, "", ge(0)),
+            MDEM_KEY_OF(ProbeSpec, x, "m", any()),
+            MDEM_KEY_OF(ProbeSpec, z, "m", any()),
+            MDEM_KEY_OF(ProbeSpec, every, "steps", ge(1)),
+        },
+        [](const std::vector<std::string_view> &given) -> std::optional<std::string> {
+            const bool id = contains(given, "id");
+            const bool x = contains(given, "x");
+            const bool z = contains(given, "z");
+            if ((id && !x && !z) || (!id && x && z)) {
+                return std::nullopt;
+            }
+            return std::string("give either id or both x and z");
+        },
+        [](const ProbeSpec &p, std::string_view leaf) {
+            if (leaf == "id") {
+                return p.id >= 0;
+            }
+            if (leaf == "x" || leaf == "z") {
+                return p.id < 0;
+            }
+            return true;
+        },
+    };
+    return desc;
+}
+
+using AnyArray = std::variant<const ArrayDesc<ProbeSpec> *>;
+
+// Every array of tables of the format, in the order scenario_to_toml writes them (after all
+// the tables).
+const std::vector<AnyArray> &arrays() {
+    static const std::vector<AnyArray> list = {&probe_array()};
+    return list;
+}
+
+std::string_view array_name(const AnyArray &a) {
+    return std::visit([](const auto *desc) { return desc->name; }, a);
+}
+
+std::optional<AnyArray> find_array(std::string_view name) {
+    for (const auto &a : arrays()) {
+        if (array_name(a) == name) {
+            return a;
+        }
+    }
+    return std::nullopt;
+}
+
 #undef MDEM_KEY
+#undef MDEM_KEY_OF
 
 std::optional<std::size_t> find_key(std::string_view path) {
     const auto &all = keys();
@@ -308,10 +399,19 @@ std::string join(const std::vector<std::string> &words, std::string_view separat
     return out;
 }
 
+// The tables and the arrays of tables, as named in messages.
+std::vector<std::string> table_names() {
+    std::vector<std::string> out = tables();
+    for (const auto &a : arrays()) {
+        out.emplace_back(array_name(a));
+    }
+    return out;
+}
+
 std::string unknown_message(std::string_view path, bool as_table) {
     std::vector<std::string> candidates;
     if (as_table) {
-        candidates = tables();
+        candidates = table_names();
     } else {
         for (const auto &k : keys()) {
             candidates.emplace_back(k.path);
@@ -332,12 +432,25 @@ std::string unknown_message(std::string_view path, bool as_table) {
         }
         return message + "; the keys of [" + parent + "] are " + join(siblings, ", ");
     }
-    for (const auto &t : tables()) {
+    for (const auto &t : table_names()) {
         if (t.find('.') == std::string::npos) {
             siblings.push_back(t);
         }
     }
     return message + "; the tables are " + join(siblings, ", ");
+}
+
+// An unknown key inside an entry of [[name]]: `given` is its name there.
+template <class Item>
+std::string unknown_entry_message(const ArrayDesc<Item> &a, std::string_view given) {
+    std::vector<std::string> known;
+    for (const auto &k : a.keys) {
+        known.emplace_back(k.path);
+    }
+    if (const auto best = closest(given, known)) {
+        return "unknown key; did you mean '" + *best + "'?";
+    }
+    return "unknown key; the keys of [[" + std::string(a.name) + "]] are " + join(known, ", ");
 }
 
 // ---------------------------------------------------------------- sources and errors
@@ -475,29 +588,53 @@ std::string resolve_path(const std::string &value, const fs::path &base) {
 }
 
 bool is_string_key(const KeyDesc &d) {
-    return std::holds_alternative<Accessor<std::string>>(d.get);
+    return std::holds_alternative<Accessor<Scenario, std::string>>(d.get);
 }
 
-// Reads, checks and stores one value.
-void apply(const KeyDesc &d, const toml::node &n, const Source &src, Scenario &s) {
+// Reads, checks and stores one value of `root`; messages name the key `shown`.
+template <class Root>
+void apply(const BasicKeyDesc<Root> &d, std::string_view shown, const toml::node &n,
+           const Source &src, Root &root) {
     std::visit(
         [&](auto get) {
-            using T = std::remove_reference_t<decltype(get(s))>;
+            using T = std::remove_reference_t<decltype(get(root))>;
             T value{};
             if (const auto problem = convert(n, value)) {
-                fail(src, d.path, *problem);
+                fail(src, shown, *problem);
             }
             if (const auto problem = check(d.rule, value)) {
-                fail(src, d.path, *problem);
+                fail(src, shown, *problem);
             }
             if constexpr (std::is_same_v<T, std::string>) {
                 if (d.rule.path) {
                     value = resolve_path(value, src.base);
                 }
             }
-            get(s) = std::move(value);
+            get(root) = std::move(value);
         },
         d.get);
+}
+
+// The entries of a table in the order of the file, so that the first problem reported is the
+// first in the file.
+std::vector<std::pair<const toml::key *, const toml::node *>> in_file_order(const toml::table &t) {
+    std::vector<std::pair<const toml::key *, const toml::node *>> entries;
+    for (const auto &[k, v] : t) {
+        entries.emplace_back(&k, &v);
+    }
+    std::stable_sort(entries.begin(), entries.end(), [](const auto &a, const auto &b) {
+        const auto &pa = a.first->source().begin;
+        const auto &pb = b.first->source().begin;
+        return std::pair(pa.line, pa.column) < std::pair(pb.line, pb.column);
+    });
+    return entries;
+}
+
+// Whether `key` names an array of tables or something inside one: "probe", "probe.x",
+// "probe[1].x".
+bool names_array(std::string_view key, std::string_view name) {
+    return key.substr(0, name.size()) == name &&
+           (key.size() == name.size() || key[name.size()] == '.' || key[name.size()] == '[');
 }
 
 // ---------------------------------------------------------------- the whole scenario
@@ -508,17 +645,7 @@ public:
 
     void read_table(const toml::table &t, const std::string &prefix, std::size_t source) {
         const Source &src = sources_[source];
-        // In the order of the file, so the first problem reported is the first in the file.
-        std::vector<std::pair<const toml::key *, const toml::node *>> entries;
-        for (const auto &[k, v] : t) {
-            entries.emplace_back(&k, &v);
-        }
-        std::stable_sort(entries.begin(), entries.end(), [](const auto &a, const auto &b) {
-            const auto &pa = a.first->source().begin;
-            const auto &pb = b.first->source().begin;
-            return std::pair(pa.line, pa.column) < std::pair(pb.line, pb.column);
-        });
-        for (const auto &[k, v] : entries) {
+        for (const auto &[k, v] : in_file_order(t)) {
             const std::string path =
                 prefix.empty() ? std::string(k->str()) : prefix + "." + std::string(k->str());
             if (const auto index = find_key(path)) {
@@ -529,10 +656,46 @@ public:
                 } else {
                     fail(src, path, "expected a table, got " + describe(*v));
                 }
+            } else if (const auto array = find_array(path)) {
+                std::visit([&](const auto *desc) { read_array(*desc, *v, src); }, *array);
             } else {
-                fail(src, path, unknown_message(path, v->is_table()));
+                fail(src, path, unknown_message(path, v->is_table() || v->is_array_of_tables()));
             }
         }
+    }
+
+    // Replaces the items of `a` with the entries of `n`, each read and checked.
+    template <class Item>
+    void read_array(const ArrayDesc<Item> &a, const toml::node &n, const Source &src) {
+        const toml::array *entries = n.as_array();
+        if (entries == nullptr || !std::all_of(entries->begin(), entries->end(),
+                                               [](const toml::node &e) { return e.is_table(); })) {
+            fail(src, a.name,
+                 "expected an array of tables ([[" + std::string(a.name) + "]] entries), got " +
+                     describe(n));
+        }
+        std::vector<Item> items;
+        for (const toml::node &entry : *entries) {
+            const std::string at =
+                std::string(a.name) + "[" + std::to_string(items.size() + 1) + "]";
+            Item item{};
+            std::vector<std::string_view> given;
+            for (const auto &[k, v] : in_file_order(*entry.as_table())) {
+                const std::string path = at + "." + std::string(k->str());
+                const auto d = std::find_if(a.keys.begin(), a.keys.end(),
+                                            [&](const auto &key) { return key.path == k->str(); });
+                if (d == a.keys.end()) {
+                    fail(src, path, unknown_entry_message(a, k->str()));
+                }
+                apply(*d, path, *v, src, item);
+                given.push_back(d->path);
+            }
+            if (const auto problem = a.check(given)) {
+                fail(src, at, *problem);
+            }
+            items.push_back(std::move(item));
+        }
+        a.items(s_) = std::move(items);
     }
 
     void read_override(const std::string &pair, const fs::path &working_dir) {
@@ -546,6 +709,17 @@ public:
         sources_.push_back(Source{"--set " + key, key, working_dir});
         const std::size_t source = sources_.size() - 1;
         const Source &src = sources_[source];
+        for (const auto &a : arrays()) {
+            std::visit(
+                [&](const auto *desc) {
+                    if (names_array(key, desc->name)) {
+                        fail(src, key,
+                             std::string(desc->plural) + " are set in the scenario file, as [[" +
+                                 std::string(desc->name) + "]] entries, not with --set");
+                    }
+                },
+                a);
+        }
         const auto index = find_key(key);
         if (!index) {
             if (is_table(key)) {
@@ -644,7 +818,7 @@ private:
     }
 
     void set(std::size_t index, const toml::node &n, std::size_t source) {
-        apply(keys()[index], n, sources_[source], s_);
+        apply(keys()[index], keys()[index].path, n, sources_[source], s_);
         origin_[index] = source;
     }
 
@@ -750,6 +924,38 @@ std::string read_text(const std::string &path) {
     return text;
 }
 
+// Appends "leaf = value  # unit | choices" for the key `d` of `root`.
+template <class Root> void write_key(std::string &out, const BasicKeyDesc<Root> &d, Root &root) {
+    std::string value = std::visit(
+        [&](auto get) -> std::string {
+            const auto &v = get(root);
+            using T = std::remove_cvref_t<decltype(v)>;
+            if constexpr (std::is_same_v<T, double>) {
+                std::string text = format_number(v);
+                if (text.find_first_of(".en") == std::string::npos) {
+                    text += ".0"; // written as a float: 4.0, not 4
+                }
+                return text;
+            } else if constexpr (std::is_same_v<T, std::int64_t>) {
+                return format_number(v);
+            } else if constexpr (std::is_same_v<T, bool>) {
+                return v ? "true" : "false";
+            } else {
+                return toml_string(v);
+            }
+        },
+        d.get);
+    std::string comment(d.unit);
+    for (const auto &c : d.rule.choices) {
+        comment += (comment.empty() ? "" : " | ") + std::string(c);
+    }
+    out += std::string(d.leaf()) + " = " + value;
+    if (!comment.empty()) {
+        out += "  # " + comment;
+    }
+    out += '\n';
+}
+
 } // namespace
 
 Scenario scenario_from_string(const std::string &toml_text, const std::string &source_name,
@@ -787,34 +993,21 @@ std::string scenario_to_toml(const Scenario &s) {
             table = d.table();
             out += "\n[" + std::string(table) + "]\n";
         }
-        std::string value = std::visit(
-            [&](auto get) -> std::string {
-                const auto &v = get(copy);
-                using T = std::remove_cvref_t<decltype(v)>;
-                if constexpr (std::is_same_v<T, double>) {
-                    std::string text = format_number(v);
-                    if (text.find_first_of(".en") == std::string::npos) {
-                        text += ".0"; // written as a float: 4.0, not 4
+        write_key(out, d, copy);
+    }
+    for (const auto &a : arrays()) {
+        std::visit(
+            [&](const auto *desc) {
+                for (auto item : desc->items(copy)) {
+                    out += "\n[[" + std::string(desc->name) + "]]\n";
+                    for (const auto &d : desc->keys) {
+                        if (desc->writes(item, d.path)) {
+                            write_key(out, d, item);
+                        }
                     }
-                    return text;
-                } else if constexpr (std::is_same_v<T, std::int64_t>) {
-                    return format_number(v);
-                } else if constexpr (std::is_same_v<T, bool>) {
-                    return v ? "true" : "false";
-                } else {
-                    return toml_string(v);
                 }
             },
-            d.get);
-        std::string comment(d.unit);
-        for (const auto &c : d.rule.choices) {
-            comment += (comment.empty() ? "" : " | ") + std::string(c);
-        }
-        out += std::string(d.leaf()) + " = " + value;
-        if (!comment.empty()) {
-            out += "  # " + comment;
-        }
-        out += '\n';
+            a);
     }
     return out;
 }

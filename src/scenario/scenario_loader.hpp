@@ -25,6 +25,7 @@ public:
 inline constexpr std::size_t max_scenario_file_bytes = std::size_t{1} << 20;
 
 // Reads the TOML file at `path`, then applies `overrides` ("key.path=value" each) in order.
+// Overrides set scalar keys only; probes ([[probe]] entries) come from the file.
 // A relative packing.file is resolved against the directory of `path` (against the working
 // directory when it comes from an override) and stored as an absolute path.
 // Throws ScenarioError.
@@ -36,8 +37,9 @@ Scenario load_scenario(const std::string &path, const std::vector<std::string> &
 Scenario scenario_from_string(const std::string &toml_text, const std::string &source_name,
                               const std::vector<std::string> &overrides = {});
 
-// The fully resolved scenario as TOML text: every table and key, defaults filled, numbers
-// written so that they read back exactly. scenario_from_string of the result gives the same
+// The fully resolved scenario as TOML text: every table and key, defaults filled, then one
+// [[probe]] entry per probe in order (with the keys of its form), numbers written so that they
+// read back exactly. scenario_from_string of the result gives the same
 // values.
 std::string scenario_to_toml(const Scenario &s);
 

@@ -40,6 +40,13 @@ POINT_ARRAYS = {
     "id": ("long long", 1),
     "fixed": ("unsigned char", 1),
 }
+# The other frames of a run, told apart by their file name: the bond network (line cells
+# with cell arrays) and the cracks so far (points; a frame before the first crack is empty).
+BOND_POINT_ARRAYS = {"id": ("long long", 1)}
+BOND_CELL_ARRAYS = {"strain": ("double", 1), "normal_force": ("double", 1),
+                    "shear_force": ("double", 1)}
+CRACK_POINT_ARRAYS = {"mode": ("unsigned char", 1), "time": ("double", 1),
+                      "id_i": ("long long", 1), "id_j": ("long long", 1)}
 REL_TOL = 1e-12
 TYPE_SIZES = {"Int8": 1, "UInt8": 1, "Int16": 2, "UInt16": 2, "Int32": 4, "UInt32": 4,
               "Int64": 8, "UInt64": 8, "Float32": 4, "Float64": 8}
@@ -149,8 +156,30 @@ def read_errors(reader, output_window):
     return messages
 
 
+def check_arrays(path, problems, data, expected, n, where):
+    """Checks type, components and tuples of the expected arrays; returns the valid names."""
+    valid = set()
+    for name, (type_name, comps) in expected.items():
+        array = data.GetAbstractArray(name)
+        if array is None:
+            problems.add(path, f"{where} array '{name}' is missing")
+        elif array.GetDataTypeAsString() != type_name:
+            problems.add(path, f"{where} array '{name}' is {array.GetDataTypeAsString()}, "
+                         f"expected {type_name}")
+        elif array.GetNumberOfComponents() != comps:
+            problems.add(path, f"{where} array '{name}' has {array.GetNumberOfComponents()} "
+                         f"components, expected {comps}")
+        elif array.GetNumberOfTuples() != n:
+            problems.add(path, f"{where} array '{name}' has {array.GetNumberOfTuples()} tuples "
+                         f"for {n} {where}s")
+        else:
+            valid.add(name)
+    return valid
+
+
 def check_vtp(path, problems, output_window):
     """Checks one frame; returns (number of points, TimeValue or None)."""
+    kind = path.name.split("_")[0]
     check_binary_payloads(path, problems)
     reader = vtkXMLPolyDataReader()
     reader.SetFileName(str(path))
@@ -160,7 +189,7 @@ def check_vtp(path, problems, output_window):
         return 0, None
     data = reader.GetOutput()
     n = data.GetNumberOfPoints()
-    if n <= 0:
+    if n <= 0 and kind != "cracks":
         problems.add(path, "no points")
         return 0, None
     points = data.GetPoints().GetData()
@@ -175,22 +204,26 @@ def check_vtp(path, problems, output_window):
             bad = first_non_finite(array)
             if bad is not None:
                 problems.add(path, f"point array '{array.GetName()}' is not finite at {bad}")
-    valid = set()  # arrays of the expected type and shape
-    for name, (type_name, comps) in POINT_ARRAYS.items():
-        array = pd.GetAbstractArray(name)
-        if array is None:
-            problems.add(path, f"point array '{name}' is missing")
-        elif array.GetDataTypeAsString() != type_name:
-            problems.add(path, f"point array '{name}' is {array.GetDataTypeAsString()}, "
-                         f"expected {type_name}")
-        elif array.GetNumberOfComponents() != comps:
-            problems.add(path, f"point array '{name}' has {array.GetNumberOfComponents()} "
-                         f"components, expected {comps}")
-        elif array.GetNumberOfTuples() != n:
-            problems.add(path, f"point array '{name}' has {array.GetNumberOfTuples()} tuples "
-                         f"for {n} points")
-        else:
-            valid.add(name)
+    if kind == "bonds":
+        check_arrays(path, problems, pd, BOND_POINT_ARRAYS, n, "point")
+        cd = data.GetCellData()
+        lines = data.GetNumberOfLines()
+        check_arrays(path, problems, cd, BOND_CELL_ARRAYS, lines, "cell")
+        for k in range(cd.GetNumberOfArrays()):
+            bad = first_non_finite(cd.GetArray(k))
+            if bad is not None:
+                problems.add(path, f"cell array '{cd.GetArray(k).GetName()}' is not finite")
+        return n, frame_time(path, problems, data)
+    if kind == "cracks":
+        valid = check_arrays(path, problems, pd, CRACK_POINT_ARRAYS, n, "point")
+        if "mode" in valid:
+            modes = {pd.GetArray("mode").GetValue(i) for i in range(n)}
+            if not modes <= {1, 2}:
+                problems.add(path, f"crack modes {sorted(modes)} are not 1 (tension), 2 (shear)")
+        if n > 0 and data.GetNumberOfVerts() != n:
+            problems.add(path, "cracks need one vertex cell each")
+        return n, frame_time(path, problems, data)
+    valid = check_arrays(path, problems, pd, POINT_ARRAYS, n, "point")
     for vec, mag in (("velocity", "speed"), ("displacement", "displacement_magnitude")):
         if vec in valid and mag in valid:
             bad = norms_agree(pd.GetArray(vec), pd.GetArray(mag), n)
@@ -204,15 +237,20 @@ def check_vtp(path, problems, output_window):
     if data.GetNumberOfVerts() + data.GetNumberOfLines() == 0:
         problems.add(path, "no vertex or line cells: the points would not render")
 
+    return n, frame_time(path, problems, data)
+
+
+def frame_time(path, problems, data):
+    """The frame's TimeValue, or None after reporting what is wrong with it."""
     time_array = data.GetFieldData().GetArray("TimeValue")
     if time_array is None or time_array.GetNumberOfTuples() != 1:
         problems.add(path, "field array 'TimeValue' with one value is missing")
-        return n, None
+        return None
     time = time_array.GetValue(0)
     if not math.isfinite(time):
         problems.add(path, f"TimeValue {time} is not finite")
-        return n, None
-    return n, time
+        return None
+    return time
 
 
 def check_pvd(path, problems):

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # End-to-end tests of the mdem command: a run's outputs (read back with VTK), a packing
-# saved and loaded reproducing a run bit for bit, and bad input refused with exit code 2
-# and nothing written. Usage: cli_test.sh MDEM SOURCE_DIR CASE
+# saved and loaded reproducing a run bit for bit, bad input refused with exit code 2
+# and nothing written, and `mdem params` (the paper's section 3). Usage:
+# cli_test.sh MDEM SOURCE_DIR CASE
 set -uo pipefail
 mdem=$1
 src=$2
@@ -53,6 +54,42 @@ PY
     [ $rc -eq 2 ] && grep -q -- "--overwrite" <<<"$out" || fail "existing run dir not protected"
     "$mdem" run "$src/tests/cli/data/tiny.toml" -o "$work/run" -q --overwrite || fail "overwrite"
     ;;
+bonds)
+    # A bonded run: cracks, probes, the bond network and blocks in every output.
+    printf '[bonds]\nenabled = true\n[[probe]]\nid = 3\nevery = 10\n[[probe]]\nx = 0.7\nz = 0.3\n' \
+        >"$work/bonds_extra.toml"
+    cat "$src/tests/cli/data/tiny.toml" "$work/bonds_extra.toml" >"$work/bonded.toml"
+    "$mdem" run "$work/bonded.toml" -o "$work/b" -q || fail "bonded run failed"
+    for f in cracks.csv probes.csv bonds.pvd cracks.pvd; do
+        [ -s "$work/b/$f" ] || fail "missing $f"
+    done
+    $py "$src/tests/cli/check_vtk.py" "$work/b" || fail "VTK check of the bonded run"
+    $py - "$work/b" <<'PY' || fail "bond outputs"
+import csv, json, os, sys
+d = sys.argv[1]
+s = json.load(open(os.path.join(d, "summary.json")))
+for k in ["bonds_formed", "bonds_intact", "cracks_tension", "cracks_shear", "blocks",
+          "largest_block_fraction"]:
+    assert k in s, k
+assert s["bonds_formed"] > 40, s["bonds_formed"]
+cracks = list(csv.DictReader(open(os.path.join(d, "cracks.csv"))))
+assert list(cracks[0]) == ["time", "id_i", "id_j", "x", "z", "mode"] if cracks else True
+assert s["bonds_intact"] + len(cracks) == s["bonds_formed"]
+assert sum(c["mode"] == "tension" for c in cracks) == s["cracks_tension"]
+assert sum(c["mode"] == "shear" for c in cracks) == s["cracks_shear"]
+probes = list(csv.DictReader(open(os.path.join(d, "probes.csv"))))
+assert sum(p["probe"] == "1" for p in probes) == 100  # 1000 steps, every 10
+assert sum(p["probe"] == "2" for p in probes) == 1000
+assert all(p["id"] == "3" for p in probes if p["probe"] == "1")
+ts = list(csv.DictReader(open(os.path.join(d, "timeseries.csv"))))
+assert {"bonds_intact", "cracks_tension", "cracks_shear", "blocks",
+        "largest_block_fraction"} <= set(ts[0])
+print("bond outputs ok")
+PY
+    printf '[[probe]]\nx = 50.0\nz = 0.3\n' >"$work/far_probe.toml"
+    cat "$src/tests/cli/data/tiny.toml" "$work/far_probe.toml" >"$work/far.toml"
+    expect_refused "probe[1]" run "$work/far.toml"
+    ;;
 packing_roundtrip)
     # A packing saved then loaded reproduces the run that packed it inline, bit for bit.
     "$mdem" pack "$src/tests/cli/data/tiny.toml" -o "$work/pack.csv" -q || fail "pack"
@@ -86,6 +123,41 @@ bad_input)
     out=$("$mdem" run "$t" -o "$work/forced" -q --force --set packing.method=square \
         --set run.dt=0.001 --set run.duration=0.01 2>&1) || fail "--force did not run: $out"
     grep -q "warning" <<<"$out" || fail "--force gave no warning: $out"
+    ;;
+params)
+    # The section-3 derivation: rho 2000, Vp 30 gives k_cn = pi 2000 900 / 4 = 1.41372e6 N/m.
+    out=$("$mdem" params --rho 2000 --vp 30 --vs 10 --cohesion 1e4 2>&1) || fail "params: $out"
+    grep -qE '^ *k_cn +1\.41' <<<"$out" || fail "k_cn of Vp 30 is not 1.41e6: $out"
+    grep -qE '^ *bond strength C_DEM +1414\.2' <<<"$out" || fail "C_DEM of 10 kPa: $out"
+    # --toml writes a [bonds] table that a scenario can carry.
+    "$mdem" params --vp 30 --vs 10 --cohesion 1e4 --toml "$work/bonds.toml" >/dev/null \
+        || fail "params --toml"
+    grep -qx '\[bonds\]' "$work/bonds.toml" || fail "no [bonds] table: $(cat "$work/bonds.toml")"
+    grep -q '^kcn = ' "$work/bonds.toml" || fail "no kcn key: $(cat "$work/bonds.toml")"
+    { cat "$src/tests/cli/data/tiny.toml" "$work/bonds.toml"; echo "enabled = true"; } \
+        >"$work/bonded.toml"
+    "$mdem" run "$work/bonded.toml" -o "$work/bonded" -q --set run.duration=0.01 \
+        || fail "the [bonds] table is not a valid scenario table"
+    # An existing file is not replaced without --overwrite.
+    cp "$work/bonds.toml" "$work/before.toml"
+    out=$("$mdem" params --vp 40 --vs 10 --cohesion 1e4 --toml "$work/bonds.toml" 2>&1); rc=$?
+    [ $rc -eq 2 ] && grep -q -- "--overwrite" <<<"$out" || fail "existing file not protected: $out"
+    cmp -s "$work/bonds.toml" "$work/before.toml" || fail "refused --toml changed the file"
+    "$mdem" params --vp 40 --vs 10 --cohesion 1e4 --toml "$work/bonds.toml" --overwrite \
+        >/dev/null || fail "params --overwrite"
+    cmp -s "$work/bonds.toml" "$work/before.toml" && fail "--overwrite did not replace the file"
+    # Bad values: exit code 2, one line naming the option, nothing written.
+    out=$("$mdem" params --vp -3 --vs 10 --cohesion 1e4 --toml "$work/bad.toml" 2>&1); rc=$?
+    [ $rc -eq 2 ] || fail "expected exit code 2 for --vp -3, got $rc ($out)"
+    [ "$out" = "mdem: error: params: --vp: must be > 0 (got -3)" ] || fail "message: $out"
+    [ ! -e "$work/bad.toml" ] || fail "file written for refused input"
+    out=$("$mdem" params --vp 30 --cohesion 1e4 2>&1); rc=$?
+    [ $rc -eq 2 ] && [ "$(grep -c . <<<"$out")" -eq 1 ] && grep -qF -- "--vs" <<<"$out" \
+        || fail "missing --vs not refused in one line: $out"
+    # --table1: Table 1's k_cs = 1.0e6 N/m at rho 2000 gives Vs = 25.23 m/s, not the text's 10.
+    out=$("$mdem" params --table1 2>&1) || fail "params --table1: $out"
+    grep -q "Vs = 25.23 m/s" <<<"$out" || fail "--table1 lacks Vs of k_cs: $out"
+    grep -q "Vp = 27.64 m/s" <<<"$out" || fail "--table1 lacks Vp of k_cn: $out"
     ;;
 *)
     fail "unknown case $case_name"

@@ -81,6 +81,16 @@ TEST(ScenarioLoader, GivesTableOneDefaultsForAnEmptyFile) {
     EXPECT_DOUBLE_EQ(s.contact.friction_deg, 11.0);
     EXPECT_DOUBLE_EQ(s.contact.restitution, 0.2);
     EXPECT_DOUBLE_EQ(s.contact.viscosity, 0.0);
+    EXPECT_FALSE(s.bonds.enabled);
+    EXPECT_DOUBLE_EQ(s.bonds.dcr1, 1.2);
+    EXPECT_DOUBLE_EQ(s.bonds.dcr2, 1.02); // the paper's case b
+    EXPECT_DOUBLE_EQ(s.bonds.kcn, 1.2e6);
+    EXPECT_DOUBLE_EQ(s.bonds.kcs, 1.0e6);
+    EXPECT_DOUBLE_EQ(s.bonds.cohesion, 1000.0);
+    EXPECT_DOUBLE_EQ(s.bonds.friction_deg, 11.0);
+    EXPECT_DOUBLE_EQ(s.bonds.form_at, 0.0);
+    EXPECT_TRUE(s.probes.empty());
+    EXPECT_EQ(s.output.block_min_size, 10);
     EXPECT_EQ(scenario_to_toml(s), scenario_to_toml(Scenario{}));
 }
 
@@ -129,6 +139,15 @@ ks = 2e6
 friction_deg = 30
 restitution = 1
 viscosity = 5
+[bonds]
+enabled = true
+dcr1 = 1.1
+dcr2 = 1.05
+kcn = 2e6
+kcs = 1.5e6
+cohesion = 500
+friction_deg = 25
+form_at = 0.25
 [output]
 dir = "out/a"
 every = 0
@@ -136,6 +155,7 @@ timeseries_every = 0.05
 vtk = false
 timeseries = false
 final_csv = false
+block_min_size = 25
 )",
                                             "all.toml");
     EXPECT_DOUBLE_EQ(s.run.dt, 1e-4);
@@ -166,12 +186,21 @@ final_csv = false
     EXPECT_DOUBLE_EQ(s.contact.friction_deg, 30.0);
     EXPECT_DOUBLE_EQ(s.contact.restitution, 1.0);
     EXPECT_DOUBLE_EQ(s.contact.viscosity, 5.0);
+    EXPECT_TRUE(s.bonds.enabled);
+    EXPECT_DOUBLE_EQ(s.bonds.dcr1, 1.1);
+    EXPECT_DOUBLE_EQ(s.bonds.dcr2, 1.05);
+    EXPECT_DOUBLE_EQ(s.bonds.kcn, 2e6);
+    EXPECT_DOUBLE_EQ(s.bonds.kcs, 1.5e6);
+    EXPECT_DOUBLE_EQ(s.bonds.cohesion, 500.0);
+    EXPECT_DOUBLE_EQ(s.bonds.friction_deg, 25.0);
+    EXPECT_DOUBLE_EQ(s.bonds.form_at, 0.25);
     EXPECT_EQ(s.output.dir, "out/a");
     EXPECT_DOUBLE_EQ(s.output.every, 0.0);
     EXPECT_DOUBLE_EQ(s.output.timeseries_every, 0.05);
     EXPECT_FALSE(s.output.vtk);
     EXPECT_FALSE(s.output.timeseries);
     EXPECT_FALSE(s.output.final_csv);
+    EXPECT_EQ(s.output.block_min_size, 25);
 }
 
 TEST(ScenarioLoader, AcceptsDottedRadiusKeysInsidePacking) {
@@ -210,7 +239,10 @@ TEST(ScenarioLoader, ListsTheKeysOfTheTableWhenNoKeyIsClose) {
               "duration, gravity, skin");
     EXPECT_EQ(error_of("[completely_different]\n"),
               "cliff.toml: completely_different: unknown table; the tables are run, packing, "
-              "box, contact, output");
+              "box, contact, bonds, output, probe");
+    EXPECT_EQ(error_of("[bonds]\nwhatever_this_is = 5\n"),
+              "cliff.toml: bonds.whatever_this_is: unknown key; the keys of [bonds] are enabled, "
+              "dcr1, dcr2, kcn, kcs, cohesion, friction_deg, form_at");
 }
 
 TEST(ScenarioLoader, RejectsAStringWhereANumberIsExpected) {
@@ -292,6 +324,15 @@ TEST(ScenarioLoader, RejectsOutOfRangeValues) {
         {"[contact]\nviscosity = -1", "contact.viscosity: must be >= 0 (got -1)"},
         {"[output]\nevery = -0.1", "output.every: must be >= 0 (got -0.1)"},
         {"[output]\ntimeseries_every = 0", "output.timeseries_every: must be > 0 (got 0)"},
+        {"[output]\nblock_min_size = 0", "output.block_min_size: must be >= 1 (got 0)"},
+        {"[bonds]\ndcr1 = 0.99", "bonds.dcr1: must be >= 1 (got 0.99)"},
+        {"[bonds]\ndcr2 = 1", "bonds.dcr2: must be > 1 (got 1)"},
+        {"[bonds]\nkcn = 0", "bonds.kcn: must be > 0 (got 0)"},
+        {"[bonds]\nkcs = -1e6", "bonds.kcs: must be > 0 (got -1e+06)"},
+        {"[bonds]\ncohesion = -1", "bonds.cohesion: must be >= 0 (got -1)"},
+        {"[bonds]\nfriction_deg = 90", "bonds.friction_deg: must be in [0, 90) (got 90)"},
+        {"[bonds]\nfriction_deg = -0.5", "bonds.friction_deg: must be in [0, 90) (got -0.5)"},
+        {"[bonds]\nform_at = -0.1", "bonds.form_at: must be >= 0 (got -0.1)"},
     };
     for (const auto &c : cases) {
         SCOPED_TRACE(c.toml);
@@ -305,6 +346,123 @@ TEST(ScenarioLoader, AcceptsTheEdgesOfClosedRanges) {
         "edges.toml");
     EXPECT_DOUBLE_EQ(s.contact.friction_deg, 0.0);
     EXPECT_DOUBLE_EQ(s.contact.restitution, 1.0);
+    const Scenario b = scenario_from_string("[bonds]\ndcr1 = 1\ndcr2 = 1.000001\ncohesion = 0\n"
+                                            "friction_deg = 0\nform_at = 0\n"
+                                            "[output]\nblock_min_size = 1\n",
+                                            "edges.toml");
+    EXPECT_DOUBLE_EQ(b.bonds.dcr1, 1.0);
+    EXPECT_DOUBLE_EQ(b.bonds.dcr2, 1.000001);
+    EXPECT_DOUBLE_EQ(b.bonds.cohesion, 0.0);
+    EXPECT_EQ(b.output.block_min_size, 1);
+}
+
+TEST(ScenarioLoader, ChecksTheTypesOfBondKeys) {
+    EXPECT_EQ(error_of("[bonds]\nenabled = 1\n"),
+              "cliff.toml: bonds.enabled: expected a boolean (true or false), got an integer (1)");
+    EXPECT_EQ(error_of("[bonds]\ndcr2 = \"1.05\"\n"),
+              "cliff.toml: bonds.dcr2: expected a number, got a string (\"1.05\")");
+    EXPECT_EQ(error_of("[output]\nblock_min_size = 2.5\n"),
+              "cliff.toml: output.block_min_size: expected an integer, got 2.5");
+    EXPECT_EQ(error_of("bonds = true\n"),
+              "cliff.toml: bonds: expected a table, got a boolean (true)");
+    EXPECT_EQ(error_of("[bond]\nenabled = true\n"),
+              "cliff.toml: bond: unknown table; did you mean 'bonds'?");
+    EXPECT_EQ(error_of("[bonds]\ndcr = 1.05\n"),
+              "cliff.toml: bonds.dcr: unknown key; did you mean 'bonds.dcr1'?");
+}
+
+TEST(ScenarioLoader, ReadsProbesGivenByIdOrByPointInOrder) {
+    const Scenario s = scenario_from_string(R"(
+[[probe]]
+id = 17
+every = 5
+
+[[probe]]
+x = 9.5
+z = 2
+
+[[probe]]
+every = 3
+id = 0.0e0
+)",
+                                            "p.toml");
+    ASSERT_EQ(s.probes.size(), 3u);
+    EXPECT_EQ(s.probes[0].id, 17);
+    EXPECT_EQ(s.probes[0].every, 5);
+    EXPECT_EQ(s.probes[1].id, -1);
+    EXPECT_DOUBLE_EQ(s.probes[1].x, 9.5);
+    EXPECT_DOUBLE_EQ(s.probes[1].z, 2.0);
+    EXPECT_EQ(s.probes[1].every, 1); // the default
+    EXPECT_EQ(s.probes[2].id, 0);
+    EXPECT_EQ(s.probes[2].every, 3);
+    EXPECT_EQ(error_of("[[probe]]\nid = 1\n[[probe]]\nx = 1\nz = 1\n[[probe]]\nid = 0\n"
+                       "x = 1\nz = 1\n"),
+              "cliff.toml: probe[3]: give either id or both x and z");
+}
+
+TEST(ScenarioLoader, ReadsProbesWrittenAsAnInlineArray) {
+    const Scenario s =
+        scenario_from_string("probe = [{id = 3}, {x = 1.5, z = 0.5, every = 10}]\n", "p.toml");
+    ASSERT_EQ(s.probes.size(), 2u);
+    EXPECT_EQ(s.probes[0].id, 3);
+    EXPECT_DOUBLE_EQ(s.probes[1].x, 1.5);
+    EXPECT_EQ(s.probes[1].every, 10);
+    EXPECT_TRUE(scenario_from_string("probe = []\n", "p.toml").probes.empty());
+}
+
+TEST(ScenarioLoader, RequiresExactlyOneFormForEachProbe) {
+    for (const std::string entry : {"", "every = 2", "x = 1", "z = 1", "id = 1\nx = 1",
+                                    "id = 1\nz = 1", "id = 1\nx = 1\nz = 1"}) {
+        SCOPED_TRACE(entry);
+        EXPECT_EQ(error_of("[[probe]]\nid = 4\n[[probe]]\n" + entry + "\n"),
+                  "cliff.toml: probe[2]: give either id or both x and z");
+    }
+    EXPECT_EQ(error_of("[[probe]]\n"), "cliff.toml: probe[1]: give either id or both x and z");
+}
+
+TEST(ScenarioLoader, ChecksTheValuesOfEachProbe) {
+    struct Case {
+        std::string entry;
+        std::string message; // after "cliff.toml: "
+    };
+    const std::vector<Case> cases = {
+        {"id = -1", "probe[1].id: must be >= 0 (got -1)"},
+        {"id = 1.5", "probe[1].id: expected an integer, got 1.5"},
+        {"id = \"a\"", "probe[1].id: expected an integer, got a string (\"a\")"},
+        {"x = nan\nz = 1", "probe[1].x: must be a finite number (got nan)"},
+        {"x = 1\nz = -inf", "probe[1].z: must be a finite number (got -inf)"},
+        {"x = \"left\"\nz = 1", "probe[1].x: expected a number, got a string (\"left\")"},
+        {"id = 2\nevery = 0", "probe[1].every: must be >= 1 (got 0)"},
+        {"id = 2\nevery = 0.5", "probe[1].every: expected an integer, got 0.5"},
+        {"id = 2\nevry = 2", "probe[1].evry: unknown key; did you mean 'every'?"},
+        {"id = 2\nname = \"top\"",
+         "probe[1].name: unknown key; the keys of [[probe]] are id, x, z, every"},
+        {"id = 2\n[probe.position]\nx = 1",
+         "probe[1].position: unknown key; the keys of [[probe]] are id, x, z, every"},
+    };
+    for (const auto &c : cases) {
+        SCOPED_TRACE(c.entry);
+        EXPECT_EQ(error_of("[[probe]]\n" + c.entry + "\n"), "cliff.toml: " + c.message);
+    }
+    // The first problem in the file is reported, the index counts from 1.
+    EXPECT_EQ(error_of("[[probe]]\nid = 1\n[[probe]]\nevery = -3\nid = -2\n"),
+              "cliff.toml: probe[2].every: must be >= 1 (got -3)");
+}
+
+TEST(ScenarioLoader, RejectsAProbeThatIsNotAnArrayOfTables) {
+    EXPECT_EQ(error_of("probe = 5\n"),
+              "cliff.toml: probe: expected an array of tables ([[probe]] entries), got an "
+              "integer (5)");
+    EXPECT_EQ(error_of("[probe]\nid = 1\n"),
+              "cliff.toml: probe: expected an array of tables ([[probe]] entries), got a table");
+    EXPECT_EQ(error_of("probe = [1, 2]\n"),
+              "cliff.toml: probe: expected an array of tables ([[probe]] entries), got an array");
+    EXPECT_EQ(error_of("probe = [{id = 1}, 2]\n"),
+              "cliff.toml: probe: expected an array of tables ([[probe]] entries), got an array");
+    EXPECT_EQ(error_of("[[probes]]\nid = 1\n"),
+              "cliff.toml: probes: unknown table; did you mean 'probe'?");
+    EXPECT_EQ(error_of("[[bonds]]\nenabled = true\n"),
+              "cliff.toml: bonds: expected a table, got an array");
 }
 
 TEST(ScenarioLoader, RejectsWordsOutsideTheAllowedSetAndListsThem) {
@@ -390,6 +548,29 @@ TEST(ScenarioLoader, AppliesABooleanOverride) {
     EXPECT_FALSE(s.output.vtk);
 }
 
+TEST(ScenarioLoader, AppliesBondAndBlockOverrides) {
+    const Scenario s = scenario_from_string(
+        "[bonds]\ndcr2 = 1.2\n", "o.toml",
+        {"bonds.enabled=true", "bonds.dcr2=1.05", "bonds.form_at=0.5", "output.block_min_size=4"});
+    EXPECT_TRUE(s.bonds.enabled);
+    EXPECT_DOUBLE_EQ(s.bonds.dcr2, 1.05);
+    EXPECT_DOUBLE_EQ(s.bonds.form_at, 0.5);
+    EXPECT_EQ(s.output.block_min_size, 4);
+    EXPECT_EQ(error_of("", {"bonds.dcr1=0.5"}), "--set bonds.dcr1: must be >= 1 (got 0.5)");
+    EXPECT_EQ(error_of("", {"bonds.enabled=yes"}),
+              "--set bonds.enabled: expected a boolean (true or false), got 'yes'");
+}
+
+TEST(ScenarioLoader, SaysThatProbesAreSetInTheFile) {
+    for (const std::string key : {"probe", "probe.id", "probe[1].x", "probe.every"}) {
+        SCOPED_TRACE(key);
+        EXPECT_EQ(error_of("[[probe]]\nid = 1\n", {key + "=1"}),
+                  "--set " + key +
+                      ": probes are set in the scenario file, as [[probe]] entries, not with "
+                      "--set");
+    }
+}
+
 TEST(ScenarioLoader, AppliesOverridesAfterTheFileInOrder) {
     const Scenario s = scenario_from_string("[contact]\nkn = 5e6\nks = 1e6\n", "o.toml",
                                             {"contact.kn=7e6", "contact.kn=8e6"});
@@ -448,6 +629,15 @@ TEST(ScenarioLoader, RoundTripsThroughScenarioToToml) {
     s.contact.friction_deg = 89.99999999999999;
     s.output.dir = "runs/\"quoted\" \\ back\tslash";
     s.output.final_csv = false;
+    s.output.block_min_size = 3;
+    s.bonds.enabled = true;
+    s.bonds.dcr1 = 1.0;
+    s.bonds.dcr2 = 1.05;
+    s.bonds.kcn = 1.0 / 3.0 * 1e6;
+    s.bonds.cohesion = 0.0;
+    s.bonds.form_at = 0.1 + 0.7;
+    s.probes = {ProbeSpec{42, 0.0, 0.0, 1}, ProbeSpec{-1, 0.1 + 0.2, 3.0, 50},
+                ProbeSpec{0, 0.0, 0.0, 7}};
 
     const std::string text = scenario_to_toml(s);
     const Scenario back = scenario_from_string(text, "saved.toml");
@@ -465,17 +655,48 @@ TEST(ScenarioLoader, RoundTripsThroughScenarioToToml) {
     EXPECT_EQ(back.contact.friction_deg, s.contact.friction_deg);
     EXPECT_EQ(back.output.dir, s.output.dir);
     EXPECT_FALSE(back.output.final_csv);
+    EXPECT_EQ(back.output.block_min_size, 3);
+    EXPECT_TRUE(back.bonds.enabled);
+    EXPECT_EQ(back.bonds.dcr1, 1.0);
+    EXPECT_EQ(back.bonds.dcr2, 1.05);
+    EXPECT_EQ(back.bonds.kcn, s.bonds.kcn);
+    EXPECT_EQ(back.bonds.cohesion, 0.0);
+    EXPECT_EQ(back.bonds.form_at, s.bonds.form_at);
+    ASSERT_EQ(back.probes.size(), 3u);
+    EXPECT_EQ(back.probes[0].id, 42);
+    EXPECT_EQ(back.probes[0].every, 1);
+    EXPECT_EQ(back.probes[1].id, -1);
+    EXPECT_EQ(back.probes[1].x, s.probes[1].x);
+    EXPECT_EQ(back.probes[1].z, 3.0);
+    EXPECT_EQ(back.probes[1].every, 50);
+    EXPECT_EQ(back.probes[2].id, 0);
+    EXPECT_EQ(back.probes[2].every, 7);
+}
+
+TEST(ScenarioLoader, WritesProbesAsArrayEntriesWithTheKeysOfTheirForm) {
+    Scenario s;
+    s.probes = {ProbeSpec{5, 0.0, 0.0, 2}, ProbeSpec{-1, 9.5, 2.0, 1}};
+    const std::string text = scenario_to_toml(s);
+    const std::string by_id = "\n[[probe]]\nid = 5\nevery = 2  # steps\n";
+    const std::string by_point = "\n[[probe]]\nx = 9.5  # m\nz = 2.0  # m\nevery = 1  # steps\n";
+    EXPECT_CONTAINS(text, by_id);
+    EXPECT_CONTAINS(text, by_point);
+    EXPECT_LT(text.find(by_id), text.find(by_point));
+    EXPECT_LT(text.find("\n[output]\n"), text.find(by_id)); // after every table
+    EXPECT_EQ(scenario_to_toml(Scenario{}).find("[[probe]]"), std::string::npos);
 }
 
 TEST(ScenarioLoader, WritesEveryKeyOfEveryTable) {
     const std::string text = scenario_to_toml(Scenario{});
     for (const std::string table :
-         {"[run]", "[packing]", "[packing.radius]", "[box]", "[contact]", "[output]"}) {
+         {"[run]", "[packing]", "[packing.radius]", "[box]", "[contact]", "[bonds]", "[output]"}) {
         EXPECT_CONTAINS(text, "\n" + table + "\n");
     }
     for (const std::string line :
          {"dt = 2e-04", "duration = 4.0", "kn = 6e+06", "method = \"gravity\"", "seed = 1",
-          "left = true", "dir = \"\"", "final_csv = true", "std = 0.015"}) {
+          "left = true", "dir = \"\"", "final_csv = true", "std = 0.015", "enabled = false",
+          "dcr1 = 1.2", "dcr2 = 1.02", "kcn = 1200000.0", "kcs = 1e+06", "cohesion = 1000.0  # N",
+          "form_at = 0.0  # s", "block_min_size = 10  # disks"}) {
         EXPECT_CONTAINS(text, "\n" + line);
     }
 }

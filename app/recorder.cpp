@@ -1,0 +1,145 @@
+#include "recorder.hpp"
+
+#include "analysis/deposit.hpp"
+#include "io/atomic_file.hpp"
+#include "io/network_vtk.hpp"
+#include "io/vtk_writer.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+namespace fs = std::filesystem;
+
+namespace mdem::app {
+
+namespace {
+
+// Shortest text that reads back to the same double.
+std::string num(double v) {
+    char buf[32];
+    const auto res = std::to_chars(buf, buf + sizeof buf, v);
+    return std::string(buf, res.ptr);
+}
+
+std::uint64_t steps_between(double every, double dt) {
+    if (every <= 0.0)
+        return 0;
+    return std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(every / dt)));
+}
+
+const char *mode_name(BreakMode m) {
+    return m == BreakMode::tension ? "tension" : "shear";
+}
+
+std::string frame_name(const char *stem, std::size_t k) {
+    char name[64];
+    std::snprintf(name, sizeof name, "snapshots/%s_%06zu.vtp", stem, k);
+    return name;
+}
+
+} // namespace
+
+Recorder::Recorder(fs::path dir, const Scenario &s, std::vector<std::size_t> probes)
+    : dir_(std::move(dir)), s_(s), probes_(std::move(probes)) {
+    frame_every_ = s.output.vtk ? steps_between(s.output.every, s.run.dt) : 0;
+    row_every_ = s.output.timeseries ? steps_between(s.output.timeseries_every, s.run.dt) : 0;
+    if (s.box.floor == "rough")
+        floor_level_ =
+            s.box.floor_grain_radius > 0.0 ? s.box.floor_grain_radius : s.packing.radius.mean;
+    timeseries_ = "time,kinetic_energy,contacts,max_speed,runout,lost,bonds_intact,"
+                  "cracks_tension,cracks_shear,blocks,largest_block_fraction\n";
+    probes_csv_ = "time,probe,id,x,z,vx,vz,ax,az\n";
+}
+
+BlockStats Recorder::blocks(const World &w) const {
+    return find_blocks(w.particles, w.bonds().bonds(),
+                       static_cast<std::size_t>(s_.output.block_min_size));
+}
+
+void Recorder::start(const World &w) {
+    if (frame_every_)
+        write_frame(w);
+    if (row_every_)
+        add_row(w);
+}
+
+void Recorder::after_step(const World &w) {
+    cracks_.insert(cracks_.end(), w.step_events().begin(), w.step_events().end());
+    const std::uint64_t k = w.steps();
+    const auto &p = w.particles;
+    for (std::size_t n = 0; n < probes_.size(); ++n) {
+        const auto every = static_cast<std::uint64_t>(s_.probes[n].every);
+        if (k % every != 0)
+            continue;
+        const std::size_t i = probes_[n];
+        // Position and velocity at the end of the step just taken; the acceleration of
+        // eq. 13 that took the disk through it (the forces at its start).
+        const double ax = p.fx[i] * p.inv_m[i] + w.def().gx;
+        const double az = p.fz[i] * p.inv_m[i] + w.def().gz;
+        probes_csv_ += num(w.time()) + "," + std::to_string(n + 1) + "," + std::to_string(p.id[i]) +
+                       "," + num(p.x[i]) + "," + num(p.z[i]) + "," + num(p.vx[i]) + "," +
+                       num(p.vz[i]) + "," + num(ax) + "," + num(az) + "\n";
+    }
+    if (frame_every_ && k % frame_every_ == 0)
+        write_frame(w);
+    if (row_every_ && k % row_every_ == 0)
+        add_row(w);
+}
+
+void Recorder::write_frame(const World &w) {
+    const double t = w.time();
+    VtpBuilder b = particles_vtp_builder(w.particles, t);
+    if (w.bonds().formed()) {
+        const BlockStats st = blocks(w);
+        std::vector<std::int64_t> block;
+        for (std::size_t i = 0; i < w.particles.size(); ++i)
+            if (w.particles.active[i])
+                block.push_back(st.block_of[i]);
+        b.add_point_array("block", 1, block);
+    }
+    const std::size_t k = particle_frames_.size();
+    write_file_atomic(dir_ / frame_name("particles", k), b.str());
+    particle_frames_.emplace_back(t, frame_name("particles", k));
+    write_file_atomic(dir_ / "particles.pvd", pvd_collection(particle_frames_));
+    if (s_.bonds.enabled) {
+        write_file_atomic(dir_ / frame_name("bonds", k), bonds_to_vtp(w.particles, w.bonds(), t));
+        bond_frames_.emplace_back(t, frame_name("bonds", k));
+        write_file_atomic(dir_ / "bonds.pvd", pvd_collection(bond_frames_));
+        write_file_atomic(dir_ / frame_name("cracks", k), cracks_to_vtp(cracks_, t));
+        crack_frames_.emplace_back(t, frame_name("cracks", k));
+        write_file_atomic(dir_ / "cracks.pvd", pvd_collection(crack_frames_));
+    }
+}
+
+void Recorder::add_row(const World &w) {
+    const BlockStats st = blocks(w);
+    const auto &bn = w.bonds();
+    timeseries_ += num(w.time()) + "," + num(w.kinetic_energy()) + "," +
+                   std::to_string(w.contact_count()) + "," + num(w.max_speed()) + "," +
+                   num(runout(w.particles, floor_level_)) + "," + std::to_string(w.lost_count()) +
+                   "," + std::to_string(bn.bonds().size()) + "," +
+                   std::to_string(bn.tension_breaks()) + "," + std::to_string(bn.shear_breaks()) +
+                   "," + std::to_string(bn.formed() ? st.blocks : 0) + "," +
+                   num(bn.formed() ? st.largest_fraction : 0.0) + "\n";
+}
+
+void Recorder::write_tables() const {
+    if (row_every_)
+        write_file_atomic(dir_ / "timeseries.csv", timeseries_);
+    if (s_.bonds.enabled) {
+        std::string csv = "time,id_i,id_j,x,z,mode\n";
+        for (const CrackEvent &c : cracks_)
+            csv += num(c.time) + "," + std::to_string(c.id_i) + "," + std::to_string(c.id_j) + "," +
+                   num(c.x) + "," + num(c.z) + "," + mode_name(c.mode) + "\n";
+        write_file_atomic(dir_ / "cracks.csv", csv);
+    }
+    if (!probes_.empty())
+        write_file_atomic(dir_ / "probes.csv", probes_csv_);
+}
+
+void Recorder::finish(const World &) {
+    write_tables();
+}
+
+} // namespace mdem::app

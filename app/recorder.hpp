@@ -1,0 +1,48 @@
+// Recorder writes what a run produces while it runs: VTK frames of the disks, the bond
+// network and the cracks (each with its .pvd collection), the time series, the crack events
+// and the probe records. It decides the output schedule from the scenario; the world is only
+// read. Every file is written atomically.
+#pragma once
+
+#include "analysis/blocks.hpp"
+#include "core/world.hpp"
+#include "scenario/scenario.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace mdem::app {
+
+class Recorder {
+public:
+    Recorder(std::filesystem::path dir, const Scenario &s, std::vector<std::size_t> probes);
+
+    // The state at the start (t = 0): first frame and first row.
+    void start(const World &w);
+    // After each step: crack events, probes, and the frames and rows that fall due.
+    void after_step(const World &w);
+    // The end: the time series, cracks and probes files (frames are already written).
+    void finish(const World &w);
+
+    const std::vector<CrackEvent> &cracks() const { return cracks_; }
+    BlockStats blocks(const World &w) const;
+
+private:
+    void write_frame(const World &w);
+    void add_row(const World &w);
+    void write_tables() const;
+
+    std::filesystem::path dir_;
+    const Scenario &s_;
+    std::vector<std::size_t> probes_;
+    std::uint64_t frame_every_ = 0, row_every_ = 0;
+    double floor_level_ = 0.0;
+    std::vector<std::pair<double, std::string>> particle_frames_, bond_frames_, crack_frames_;
+    std::vector<CrackEvent> cracks_;
+    std::string timeseries_, probes_csv_;
+};
+
+} // namespace mdem::app

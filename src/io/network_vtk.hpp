@@ -1,0 +1,24 @@
+// VTK frames of the secondary structure: the intact bond network as line cells between disk
+// centres (Fig. 10 of the paper, broken bonds erased) and the crack events so far as points
+// with their mode (Fig. 9). Text only; writing and scheduling belong to the caller.
+#pragma once
+
+#include "core/bond_network.hpp"
+#include "core/particle_store.hpp"
+#include "io/vtk_writer.hpp"
+
+#include <string>
+#include <vector>
+
+namespace mdem {
+
+// Points: every active disk at (x, 0, z), point array `id`. Lines: the intact bonds, with
+// cell arrays strain ((|b| - |d|) / |d|), normal_force (k_cn (|b| - |d|), N, > 0 in tension),
+// shear_force (|e_cs|, N). Field array TimeValue.
+std::string bonds_to_vtp(const ParticleStore &p, const BondNetwork &bonds, double time);
+
+// Points: the midpoints of the cracks up to now, one vertex each, with point arrays mode
+// (UInt8: 1 tension, 2 shear), time (s), id_i, id_j. May be empty (no crack yet).
+std::string cracks_to_vtp(const std::vector<CrackEvent> &cracks, double time);
+
+} // namespace mdem
