@@ -128,10 +128,11 @@ void Recorder::write_tables() const {
     if (row_every_)
         write_file_atomic(dir_ / "timeseries.csv", timeseries_);
     if (s_.bonds.enabled) {
-        std::string csv = "time,id_i,id_j,x,z,mode\n";
+        std::string csv = "time,id_i,id_j,x,z,nx,nz,mode\n";
         for (const CrackEvent &c : cracks_)
             csv += num(c.time) + "," + std::to_string(c.id_i) + "," + std::to_string(c.id_j) + "," +
-                   num(c.x) + "," + num(c.z) + "," + mode_name(c.mode) + "\n";
+                   num(c.x) + "," + num(c.z) + "," + num(c.nx) + "," + num(c.nz) + "," +
+                   mode_name(c.mode) + "\n";
         write_file_atomic(dir_ / "cracks.csv", csv);
     }
     if (!probes_.empty())

@@ -57,8 +57,9 @@ void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
         if (breakable && f.broken != BreakMode::none) {
             broken_[k] = 1;
             any_broken = true;
+            const double blen = std::sqrt(bx * bx + bz * bz);
             events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
-                              0.5 * (p.z[b.i] + p.z[b.j]), f.broken});
+                              0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, f.broken});
             (f.broken == BreakMode::tension ? tension_ : shear_) += 1;
             continue;
         }

@@ -68,6 +68,7 @@ struct CrackEvent {
     double time;             // s
     std::int64_t id_i, id_j; // stable ids of the pair
     double x, z;             // midpoint of the pair when it broke (m)
+    double nx, nz;           // unit vector from I to J when it broke: the crack is across it
     BreakMode mode;
 };
 

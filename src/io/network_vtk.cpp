@@ -43,12 +43,13 @@ std::string bonds_to_vtp(const ParticleStore &p, const BondNetwork &bonds, doubl
 }
 
 std::string cracks_to_vtp(const std::vector<CrackEvent> &cracks, double time) {
-    std::vector<double> xyz, when;
+    std::vector<double> xyz, when, normal;
     std::vector<std::uint8_t> mode;
     std::vector<std::int64_t> id_i, id_j;
     for (const CrackEvent &c : cracks) {
         xyz.insert(xyz.end(), {c.x, 0.0, c.z});
         when.push_back(c.time);
+        normal.insert(normal.end(), {c.nx, 0.0, c.nz});
         mode.push_back(static_cast<std::uint8_t>(c.mode));
         id_i.push_back(c.id_i);
         id_j.push_back(c.id_j);
@@ -58,6 +59,7 @@ std::string cracks_to_vtp(const std::vector<CrackEvent> &cracks, double time) {
     v.set_verts_all_points();
     v.add_point_array("mode", 1, mode);
     v.add_point_array("time", 1, when);
+    v.add_point_array("bond_direction", 3, normal);
     v.add_point_array("id_i", 1, id_i);
     v.add_point_array("id_j", 1, id_j);
     const std::array<double, 1> t = {time};

@@ -18,7 +18,8 @@ namespace mdem {
 std::string bonds_to_vtp(const ParticleStore &p, const BondNetwork &bonds, double time);
 
 // Points: the midpoints of the cracks up to now, one vertex each, with point arrays mode
-// (UInt8: 1 tension, 2 shear), time (s), id_i, id_j. May be empty (no crack yet).
+// (UInt8: 1 tension, 2 shear), time (s), bond_direction (3, unit vector from I to J: the
+// crack runs across it), id_i, id_j. May be empty (no crack yet).
 std::string cracks_to_vtp(const std::vector<CrackEvent> &cracks, double time);
 
 } // namespace mdem

@@ -73,7 +73,7 @@ for k in ["bonds_formed", "bonds_intact", "cracks_tension", "cracks_shear", "blo
     assert k in s, k
 assert s["bonds_formed"] > 40, s["bonds_formed"]
 cracks = list(csv.DictReader(open(os.path.join(d, "cracks.csv"))))
-assert list(cracks[0]) == ["time", "id_i", "id_j", "x", "z", "mode"] if cracks else True
+assert list(cracks[0]) == ["time", "id_i", "id_j", "x", "z", "nx", "nz", "mode"] if cracks else True
 assert s["bonds_intact"] + len(cracks) == s["bonds_formed"]
 assert sum(c["mode"] == "tension" for c in cracks) == s["cracks_tension"]
 assert sum(c["mode"] == "shear" for c in cracks) == s["cracks_shear"]
