@@ -40,6 +40,8 @@ int main(int argc, char **argv) {
     pack_cmd->add_option("-o,--out", pack.out_file, "Assembly CSV to write (x,z,r,vx,vz,omega)")
         ->required();
     pack_cmd->add_option("--set", pack.sets, "Override a scenario key (repeatable)");
+    pack_cmd->add_flag("--force", pack.force,
+                       "Deposit even if run.dt is above the stability estimate");
     pack_cmd->add_flag("--overwrite", pack.overwrite, "Replace an existing file");
     pack_cmd->add_flag("-q,--quiet", pack.quiet, "Print nothing but errors");
 

@@ -4,6 +4,7 @@
 #include "io/atomic_file.hpp"
 #include "io/network_vtk.hpp"
 #include "io/vtk_writer.hpp"
+#include "scenario/builder.hpp"
 
 #include <charconv>
 #include <cmath>
@@ -44,9 +45,7 @@ Recorder::Recorder(fs::path dir, const Scenario &s, std::vector<std::size_t> pro
     : dir_(std::move(dir)), s_(s), probes_(std::move(probes)) {
     frame_every_ = s.output.vtk ? steps_between(s.output.every, s.run.dt) : 0;
     row_every_ = s.output.timeseries ? steps_between(s.output.timeseries_every, s.run.dt) : 0;
-    if (s.box.floor == "rough")
-        floor_level_ =
-            s.box.floor_grain_radius > 0.0 ? s.box.floor_grain_radius : s.packing.radius.mean;
+    floor_level_ = floor_level(s);
     timeseries_ = "time,kinetic_energy,contacts,max_speed,runout,lost,bonds_intact,"
                   "cracks_tension,cracks_shear,blocks,largest_block_fraction\n";
     probes_csv_ = "time,probe,id,x,z,vx,vz,ax,az\n";

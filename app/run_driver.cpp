@@ -65,12 +65,6 @@ std::string fixed(double v, int digits) {
     return o.str();
 }
 
-double floor_level(const Scenario &s) {
-    if (s.box.floor != "rough")
-        return 0.0;
-    return s.box.floor_grain_radius > 0.0 ? s.box.floor_grain_radius : s.packing.radius.mean;
-}
-
 std::string resolved_scenario(const Scenario &s) {
     return "# Resolved scenario of this run: every key, defaults filled in.\n# mdem " +
            std::string(mdem::version) + " (" + mdem::git_hash + "), from " + s.path + "\n" +
@@ -122,6 +116,7 @@ int run_command(const RunOptions &opt) {
     Assembly assembly;
     std::optional<BuiltWorld> built;
     std::vector<std::size_t> probes;
+    std::vector<std::string> warnings;
     try {
         assembly = make_assembly(
             s,
@@ -129,9 +124,13 @@ int run_command(const RunOptions &opt) {
                 progress.show("settling the packing: t = " + fixed(t, 2) + " s, largest speed " +
                               fixed(v, 4) + " m/s");
             },
-            opt.force);
+            opt.force, &warnings);
         progress.done();
-        built.emplace(build_world(s, assembly, opt.force));
+        built.emplace(build_world(s, assembly, opt.force, [&](double t, double v) {
+            progress.show("stabilising: t = " + fixed(t, 2) + " s, largest speed " + fixed(v, 4) +
+                          " m/s");
+        }));
+        progress.done();
         probes = resolve_probes(s, built->world);
         prepare_run_dir(dir, opt.overwrite);
     } catch (const std::exception &e) {
@@ -140,7 +139,8 @@ int run_command(const RunOptions &opt) {
     }
     World &w = built->world;
     w.profiling = opt.profile;
-    for (const auto &warn : built->warnings)
+    warnings.insert(warnings.end(), built->warnings.begin(), built->warnings.end());
+    for (const auto &warn : warnings)
         std::cerr << "mdem: warning: " << warn << "\n";
 
     const double dt = s.run.dt;
@@ -241,11 +241,17 @@ int pack_command(const PackOptions &opt) {
         const Scenario s = load_scenario(opt.scenario, opt.sets);
         if (fs::exists(opt.out_file) && !opt.overwrite)
             throw ScenarioError(opt.out_file + ": the file exists; give --overwrite to replace it");
-        const Assembly a = make_assembly(s, [&](double t, double v) {
-            progress.show("settling: t = " + fixed(t, 2) + " s, largest speed " + fixed(v, 4) +
-                          " m/s");
-        });
+        std::vector<std::string> warnings;
+        const Assembly a = make_assembly(
+            s,
+            [&](double t, double v) {
+                progress.show("settling: t = " + fixed(t, 2) + " s, largest speed " + fixed(v, 4) +
+                              " m/s");
+            },
+            opt.force, &warnings);
         progress.done();
+        for (const auto &warn : warnings)
+            std::cerr << "mdem: warning: " << warn << "\n";
         double top = 0.0;
         for (std::size_t i = 0; i < a.size(); ++i)
             top = std::max(top, a.z[i] + a.r[i]);

@@ -23,6 +23,7 @@ struct PackOptions {
     std::string scenario;
     std::string out_file;
     std::vector<std::string> sets;
+    bool force = false; // deposit with a dt above the stability estimate
     bool overwrite = false;
     bool quiet = false;
 };

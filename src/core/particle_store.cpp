@@ -26,6 +26,7 @@ std::size_t ParticleStore::add(double px, double pz, double radius, double rho, 
     id.push_back(static_cast<std::int64_t>(i));
     fixed.push_back(0);
     active.push_back(1);
+    driven.push_back(0);
     return i;
 }
 
@@ -34,6 +35,13 @@ void ParticleStore::fix(std::size_t i) {
     inv_m[i] = 0.0;
     inv_i[i] = 0.0;
     vx[i] = vz[i] = omega[i] = 0.0;
+}
+
+void ParticleStore::drive(std::size_t i) {
+    driven[i] = 1;
+    inv_m[i] = 0.0;
+    inv_i[i] = 0.0;
+    omega[i] = 0.0;
 }
 
 void ParticleStore::lock_rotation(std::size_t i) {
@@ -60,6 +68,7 @@ void ParticleStore::reserve(std::size_t n) {
     id.reserve(n);
     fixed.reserve(n);
     active.reserve(n);
+    driven.reserve(n);
 }
 
 } // namespace mdem

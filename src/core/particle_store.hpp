@@ -20,6 +20,7 @@ struct ParticleStore {
     std::vector<std::int64_t> id;     // stable global id, independent of the storage index
     std::vector<std::uint8_t> fixed;  // 1: immobile (rough-floor grain)
     std::vector<std::uint8_t> active; // 0: fell off the end of the floor, no longer simulated
+    std::vector<std::uint8_t> driven; // 1: moved with the shaking base (kinematic)
 
     std::size_t size() const { return x.size(); }
 
@@ -28,6 +29,9 @@ struct ParticleStore {
                     double pvz = 0.0, double pomega = 0.0);
     // Makes disk i immobile: infinite mass and inertia, zero velocity.
     void fix(std::size_t i);
+    // Makes disk i kinematic: it follows the base motion, x = x0 + u(t), and forces do not
+    // move it (infinite mass and inertia); it stays a disk of the soil, bonds included.
+    void drive(std::size_t i);
     // Locks the rotation of disk i (infinite inertia); translation stays free.
     void lock_rotation(std::size_t i);
     // Number of disks that are neither fixed nor deactivated.

@@ -43,14 +43,21 @@ private:
 
 World::World(WorldDef def) : def_(std::move(def)), nlist_(def_.skin) {
     wall_on_ = {def_.box.left, def_.box.right, def_.box.bottom};
+    moves_base_ = def_.shaking.active() && def_.shaking_input != ShakingInput::inertial;
+}
+
+void World::reset_clock() {
+    time_ = 0.0;
+    steps_ = 0;
+    particles.mark_reference();
 }
 
 double World::wall_position(WallId w) const {
     switch (w) {
     case WallId::left:
-        return 0.0;
+        return base_u_;
     case WallId::right:
-        return def_.box.width;
+        return def_.box.width + base_u_;
     case WallId::bottom:
         return 0.0;
     }
@@ -99,7 +106,7 @@ void World::step() {
     {
         StageTimer t(profiling, sec[5]);
         if (bonds_.formed())
-            bonds_.compute(particles, time_, bonds_breakable, events_);
+            bonds_.compute(particles, time_, bonds_breakable && !hold_schedule, events_);
     }
     {
         StageTimer t(profiling, sec[6]);
@@ -115,11 +122,29 @@ void World::apply_schedule() {
     // An event scheduled at time `at` takes effect at the first step that starts at or
     // after `at` (with a tolerance of half a step against rounding of the clock).
     const double now = time_ + 0.5 * def_.dt;
+    if (hold_schedule) {
+        base_u_ = base_v_ = base_a_ = 0.0;
+        return;
+    }
     for (const auto &r : def_.removals)
         if (now >= r.at)
             wall_on_[static_cast<std::size_t>(r.wall)] = false;
     if (def_.bonds && !bonds_.formed() && now >= def_.bond_form_at)
         bonds_.form(particles, def_.bond_law);
+    // The base at time t: the floor, the walls, the floor's grains and the driven disks.
+    const BaseMotion &m = def_.shaking;
+    base_a_ = m.acceleration(time_);
+    if (!moves_base_)
+        return;
+    base_u_ = m.displacement(time_);
+    base_v_ = m.velocity(time_);
+    auto &p = particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if ((p.fixed[i] && p.active[i]) || p.driven[i]) {
+            p.x[i] = p.x0[i] + base_u_;
+            p.vx[i] = base_v_;
+        }
+    }
 }
 
 void World::clear_forces() {
@@ -143,6 +168,8 @@ void World::compute_contacts() {
     const double dt = def_.dt;
     for (auto &pc : nlist_.pairs()) {
         const std::uint32_t i = pc.i, j = pc.j;
+        if (p.inv_m[i] + p.inv_m[j] == 0.0)
+            continue; // two immovable bodies (grains, driven or lost disks): nothing to do
         const double dx = p.x[j] - p.x[i];
         const double dz = p.z[j] - p.z[i];
         const double d2 = dx * dx + dz * dz;
@@ -177,8 +204,9 @@ void World::compute_walls() {
     const ContactLaw &law = def_.contact;
     const double dt = def_.dt;
     const std::size_t n = p.size();
-    const double x_right = def_.box.width;
-    const double floor_end = def_.box.width + def_.box.floor_length;
+    const double u = base_u_, vw = base_v_; // the walls move with the base
+    const double x_right = def_.box.width + u;
+    const double floor_end = def_.box.width + def_.box.floor_length + u;
     const double top = def_.box.height;
     for (std::size_t w = 0; w < wall_count; ++w) {
         if (!wall_on_[w]) {
@@ -187,13 +215,13 @@ void World::compute_walls() {
         }
         auto &hist = wall_s_[w];
         for (std::size_t i = 0; i < n; ++i) {
-            if (p.fixed[i])
+            if (p.fixed[i] || p.driven[i])
                 continue;
             // n points from the disk centre towards the wall.
             double gap, nx, nz;
             switch (static_cast<WallId>(w)) {
             case WallId::left:
-                gap = p.x[i];
+                gap = p.x[i] - u;
                 nx = -1.0;
                 nz = 0.0;
                 if (p.z[i] > top)
@@ -210,7 +238,7 @@ void World::compute_walls() {
                 gap = p.z[i];
                 nx = 0.0;
                 nz = -1.0;
-                if (p.x[i] > floor_end || p.x[i] < 0.0)
+                if (p.x[i] > floor_end || p.x[i] < u)
                     gap = 1e300;
                 break;
             }
@@ -220,9 +248,10 @@ void World::compute_walls() {
                 continue;
             }
             const Frame f = frame(nx, nz);
-            // The wall is the second body, at rest and infinitely massive.
-            const double vn = -(p.vx[i] * f.nx + p.vz[i] * f.nz);
-            const double vt = -(p.vx[i] * f.tx + p.vz[i] * f.tz) - p.r[i] * p.omega[i];
+            // The wall is the second body, infinitely massive, moving at (vw, 0).
+            const double rvx = vw - p.vx[i], rvz = -p.vz[i];
+            const double vn = rvx * f.nx + rvz * f.nz;
+            const double vt = rvx * f.tx + rvz * f.tz - p.r[i] * p.omega[i];
             const ContactLaw::Force cf = law.evaluate(delta, vn, vt, p.m[i], dt, hist[i]);
             p.fx[i] += -cf.fn * f.nx + cf.ft * f.tx;
             p.fz[i] += -cf.fn * f.nz + cf.ft * f.tz;
@@ -237,9 +266,11 @@ void World::integrate() {
     auto &p = particles;
     const std::size_t n = p.size();
     const double dt = def_.dt;
-    const double gx = def_.gx, gz = def_.gz;
+    // The inertial input: the frame of the base, with the body force -m a(t).
+    const double gx = def_.gx - (def_.shaking_input == ShakingInput::inertial ? base_a_ : 0.0);
+    const double gz = def_.gz;
     for (std::size_t i = 0; i < n; ++i) {
-        if (p.fixed[i])
+        if (p.fixed[i] || p.driven[i])
             continue;
         p.vx[i] += dt * (p.fx[i] * p.inv_m[i] + gx);
         p.vz[i] += dt * (p.fz[i] * p.inv_m[i] + gz);
@@ -254,9 +285,9 @@ void World::integrate() {
 // it is taken out of the simulation (and counted as lost).
 void World::deactivate_fallen() {
     auto &p = particles;
-    const double floor_end = def_.box.width + def_.box.floor_length;
+    const double floor_end = def_.box.width + def_.box.floor_length + base_u_;
     for (std::size_t i = 0; i < p.size(); ++i) {
-        if (p.fixed[i] || !p.active[i])
+        if (p.fixed[i] || p.driven[i] || !p.active[i])
             continue;
         if (p.x[i] > floor_end && p.z[i] < -2.0 * p.r[i]) {
             p.fix(i);
@@ -275,19 +306,15 @@ std::size_t World::contact_count() const {
         const double rs = p.r[pc.i] + p.r[pc.j];
         c += (dx * dx + dz * dz < rs * rs) ? 1U : 0U;
     }
-    const double floor_end = def_.box.width + def_.box.floor_length;
+    const double u = base_u_;
+    const double floor_end = def_.box.width + def_.box.floor_length + u;
     for (std::size_t i = 0; i < p.size(); ++i) {
-        if (p.fixed[i])
+        if (p.fixed[i] || p.driven[i])
             continue;
-        c += (wall_on_[0] && p.x[i] < p.r[i] && p.z[i] <= def_.box.height) ? 1U : 0U;
-        c += (wall_on_[1] && def_.box.width - p.x[i] < p.r[i] && p.x[i] < def_.box.width &&
-              p.z[i] <= def_.box.height)
-                 ? 1U
-                 : 0U;
-        c +=
-            (wall_on_[2] && p.z[i] < p.r[i] && p.z[i] > 0.0 && p.x[i] >= 0.0 && p.x[i] <= floor_end)
-                ? 1U
-                : 0U;
+        const bool side = p.z[i] <= def_.box.height;
+        c += (wall_on_[0] && side && p.x[i] - u < p.r[i]) ? 1U : 0U;
+        c += (wall_on_[1] && side && def_.box.width + u - p.x[i] < p.r[i]) ? 1U : 0U;
+        c += (wall_on_[2] && p.z[i] < p.r[i] && p.x[i] >= u && p.x[i] <= floor_end) ? 1U : 0U;
     }
     return c;
 }

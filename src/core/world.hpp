@@ -3,6 +3,7 @@
 // opens a file or prints: callers read its state and write what they need.
 #pragma once
 
+#include "core/base_motion.hpp"
 #include "core/bond_network.hpp"
 #include "core/contact_law.hpp"
 #include "core/neighbour_list.hpp"
@@ -13,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -35,6 +37,13 @@ struct WallRemoval {
     double at = 0.0; // s
 };
 
+// How the base shaking reaches the soil.
+enum class ShakingInput : std::uint8_t {
+    base_layer, // the floor, the walls and the driven disks move with the base
+    floor,      // the floor and the walls move; friction alone transmits the motion
+    inertial,   // nothing moves; a body force -m a(t) acts on every disk
+};
+
 struct WorldDef {
     double dt = 2.0e-4;          // s
     double gx = 0.0, gz = -9.81; // m/s^2
@@ -47,6 +56,9 @@ struct WorldDef {
     bool bonds = false;
     BondLaw bond_law;
     double bond_form_at = 0.0;
+    // Horizontal base shaking (off when its amplitude is zero).
+    BaseMotion shaking;
+    ShakingInput shaking_input = ShakingInput::base_layer;
 };
 
 // Seconds spent in each stage of step(), summed over the run.
@@ -73,6 +85,13 @@ public:
     bool wall_active(WallId w) const { return wall_on_[static_cast<std::size_t>(w)]; }
     void set_wall_active(WallId w, bool on) { wall_on_[static_cast<std::size_t>(w)] = on; }
     double wall_position(WallId w) const;
+    // Horizontal displacement and velocity of the base (floor, walls, driven disks) at the
+    // current time: zero unless shaking moves them.
+    double base_offset() const { return base_u_; }
+    double base_velocity() const { return base_v_; }
+    // Restarts the clock at zero (after a stabilising stage) and makes the current positions
+    // the reference for displacements and for the base motion.
+    void reset_clock();
 
     // Number of disk-disk and disk-wall pairs with positive overlap after the last step.
     std::size_t contact_count() const;
@@ -83,8 +102,11 @@ public:
     const NeighbourList &neighbours() const { return nlist_; }
     const BondNetwork &bonds() const { return bonds_; }
     BondNetwork &bonds() { return bonds_; }
-    // Bonds break only while this is true (false during a stabilising stage).
+    // Bonds break only while this is true.
     bool bonds_breakable = true;
+    // A stabilising stage: while true no wall is removed, the base does not move and no bond
+    // breaks.
+    bool hold_schedule = false;
     // The bonds that broke in the last step; cleared at the start of each step.
     const std::vector<CrackEvent> &step_events() const { return events_; }
 
@@ -107,6 +129,8 @@ private:
     // Tangential spring force of each disk against each wall (N), the wall contact history.
     std::array<std::vector<double>, wall_count> wall_s_;
     double time_ = 0.0;
+    double base_u_ = 0.0, base_v_ = 0.0, base_a_ = 0.0; // at time_
+    bool moves_base_ = false;
     std::uint64_t steps_ = 0;
     std::size_t lost_ = 0;
     bool initialised_ = false;
@@ -133,10 +157,13 @@ struct SpringRow {
     // A spring k (N/m) with damping ratio zeta between a disk of inverse mass inv_mi and a
     // body of inv_mj (0: a wall).
     void add(double k, double zeta, double inv_mi, double inv_mj);
-    // A contact of the primary structure: the tangential spring acts at the rim, where a
-    // disk's compliance is 3/m (1/m + r^2/I), so it counts as max(kn, 3 ks).
+    // A contact of the primary structure: the tangential spring acts at the rim, where it
+    // couples translation and rotation.
+    // The rotation row of one rim contact, in mass-normalised coordinates (ks/m)[[1, sqrt 2],
+    // [sqrt 2, 2]], has the row sum (2 + sqrt 2) ks/m, so a contact counts as
+    // max(kn, (2 + sqrt 2) ks).
     void add_contact(const ContactLaw &law, double inv_mi, double inv_mj) {
-        add(std::max(law.kn, 3.0 * law.ks), law.zeta, inv_mi, inv_mj);
+        add(std::max(law.kn, (2.0 + std::numbers::sqrt2) * law.ks), law.zeta, inv_mi, inv_mj);
     }
     double stable_dt() const;
 };

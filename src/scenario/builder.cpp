@@ -53,11 +53,6 @@ double rough_grain_radius(const Scenario &s) {
     return s.box.floor_grain_radius > 0.0 ? s.box.floor_grain_radius : s.packing.radius.mean;
 }
 
-// Height of the surface the packing rests on: the floor, or the tops of the rough grains.
-double base_level(const Scenario &s) {
-    return s.box.floor == "rough" ? rough_grain_radius(s) : 0.0;
-}
-
 void add_rough_floor(const Scenario &s, World &w) {
     const double rf = rough_grain_radius(s);
     const double end = s.packing.width + s.box.floor_length;
@@ -72,7 +67,7 @@ Assembly lattice(const Scenario &s, bool hex) {
     const double r = p.radius.mean;
     const double a = p.spacing > 0.0 ? p.spacing : 2.0 * r;
     const double dz = hex ? a * std::sqrt(3.0) / 2.0 : a;
-    const double z0 = base_level(s) + r;
+    const double z0 = floor_level(s) + r;
     const auto limit = p.count > 0 ? static_cast<std::size_t>(p.count) : SIZE_MAX;
     Assembly out;
     for (int row = 0;; ++row) {
@@ -119,7 +114,8 @@ void settle(const Scenario &s, World &w, const BuildProgress &progress, const ch
     }
 }
 
-Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bool force) {
+Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bool force,
+                            std::vector<std::string> *warnings) {
     const PackingSpec &p = s.packing;
     const RadiusSpec &rs = p.radius;
     // No packing exists yet to measure: bound the step by the smallest disk held by six of
@@ -132,6 +128,10 @@ Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bo
                          " s is above the stability limit of the gravity deposition, " +
                          fmt(estimate) + " s (a disk of packing.radius.min " + fmt(rs.min) +
                          " m held by six of its size); use a smaller run.dt, or --force");
+    if (warnings && s.run.dt > 0.8 * estimate)
+        warnings->push_back("run.dt " + fmt(s.run.dt) + " s is within 20 % of the stability " +
+                            "limit of the gravity deposition, " + fmt(estimate) +
+                            " s (a disk of packing.radius.min held by six of its size)");
     // Without a fixed count, deposit more disks than the height needs (a packing fraction of
     // 0.9 over the region), then trim everything whose centre is above the height.
     const double mean_r2 = rs.mean * rs.mean + rs.std * rs.std;
@@ -158,7 +158,7 @@ Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bo
         throw BuildError(where(s) + ": packing.width: " + fmt(p.width) +
                          " m is narrower than the largest disk (packing.radius.max " + fmt(rs.max) +
                          " m)");
-    const double z0 = base_level(s) + 0.5 * cell;
+    const double z0 = floor_level(s) + 0.5 * cell;
     for (std::size_t k = 0; k < n; ++k) {
         const double r = radii[k];
         const double cx = (static_cast<double>(k % cols) + 0.5) * cell;
@@ -199,11 +199,13 @@ Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bo
 Assembly from_file(const Scenario &s) {
     Assembly a = read_assembly_csv(s.packing.file);
     for (std::size_t i = 0; i < a.size(); ++i) {
-        // Disks at rest press into the walls by their contact overlap: allow 5 % of r.
-        const double tol = 0.05 * a.r[i];
-        const bool outside = a.x[i] - a.r[i] < -tol ||
+        // Disks at rest press into the walls and the floor by their contact overlap, several
+        // per cent of r under metres of soil: allow 20 % of r, past which the overlap itself
+        // would be the problem.
+        const double tol = 0.2 * a.r[i];
+        const bool outside = (s.box.left && a.x[i] - a.r[i] < -tol) ||
                              (s.box.right && a.x[i] + a.r[i] > s.packing.width + tol) ||
-                             a.z[i] - a.r[i] < -tol;
+                             (s.box.bottom && a.z[i] - a.r[i] < -tol);
         if (outside)
             throw BuildError(s.packing.file + ": disk " + std::to_string(i + 1) + " at (" +
                              fmt(a.x[i]) + ", " + fmt(a.z[i]) +
@@ -213,7 +215,66 @@ Assembly from_file(const Scenario &s) {
     return a;
 }
 
+// Keeps the disks whose centre lies on or under the slope through the lower right corner of
+// the packing, (width, floor level), rising to the left at cut.angle_deg.
+Assembly cut_slope(const Scenario &s, const Assembly &a) {
+    if (s.cut.angle_deg <= 0.0)
+        return a;
+    const double t = std::tan(s.cut.angle_deg * std::numbers::pi / 180.0);
+    const double base = floor_level(s);
+    Assembly out;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (a.z[i] - base <= (s.packing.width - a.x[i]) * t)
+            out.add(a.x[i], a.z[i], a.r[i], a.vx[i], a.vz[i], a.omega[i]);
+    if (out.size() == 0)
+        throw BuildError(where(s) + ": cut.angle_deg: the slope leaves no disk");
+    return out;
+}
+
+// The stabilising stage: bonds unbreakable, no wall removed, no shaking, until at rest or
+// the duration is over; then the bonds are made passive at the state reached and the clock
+// restarts at zero.
+void stabilise(const Scenario &s, World &w, const BuildProgress &progress) {
+    const StabiliseSpec &st = s.stabilise;
+    if (st.duration <= 0.0)
+        return;
+    w.hold_schedule = true;
+    const auto check_every = static_cast<std::uint64_t>(std::max(1.0, 0.05 / s.run.dt));
+    const auto total = static_cast<std::uint64_t>(std::llround(st.duration / s.run.dt));
+    for (std::uint64_t k = 1; k <= total; ++k) {
+        w.step();
+        if (k % check_every == 0) {
+            const double v = w.max_speed();
+            if (progress)
+                progress(w.time(), v);
+            if (st.rest_speed > 0.0 && v < st.rest_speed)
+                break;
+        }
+    }
+    w.hold_schedule = false;
+    w.bonds().rereference(w.particles);
+    w.reset_clock();
+}
+
+// The base layer: the disks inside the box whose lowest point is within a quarter of their
+// radius of the floor (or the rough floor's grain tops) at the start move with the base.
+void drive_base_layer(const Scenario &s, World &w) {
+    auto &p = w.particles;
+    const double level = floor_level(s);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.fixed[i])
+            continue;
+        const bool inside = p.x[i] >= 0.0 && p.x[i] <= s.packing.width;
+        if (inside && p.z[i] - p.r[i] - level <= 0.25 * p.r[i])
+            p.drive(i);
+    }
+}
+
 } // namespace
+
+double floor_level(const Scenario &s) {
+    return s.box.floor == "rough" ? rough_grain_radius(s) : 0.0;
+}
 
 std::vector<double> sample_radii(const RadiusSpec &spec, std::size_t n, std::uint64_t seed) {
     Normal rng(seed);
@@ -245,6 +306,14 @@ WorldDef world_def(const Scenario &s) {
     d.bond_law = BondLaw::make(s.bonds.kcn, s.bonds.kcs, s.bonds.dcr1, s.bonds.dcr2,
                                s.bonds.cohesion, s.bonds.friction_deg);
     d.bond_form_at = s.bonds.form_at;
+    d.shaking.amplitude = s.shaking.amplitude;
+    d.shaking.frequency = s.shaking.frequency;
+    d.shaking.start = s.shaking.start;
+    d.shaking.duration = s.shaking.duration;
+    d.shaking.ramp_cycles = s.shaking.ramp_cycles;
+    d.shaking_input = s.shaking.input == "floor"      ? ShakingInput::floor
+                      : s.shaking.input == "inertial" ? ShakingInput::inertial
+                                                      : ShakingInput::base_layer;
     if (s.box.remove == "left")
         d.removals.push_back({WallId::left, s.box.remove_at});
     else if (s.box.remove == "right")
@@ -252,7 +321,8 @@ WorldDef world_def(const Scenario &s) {
     return d;
 }
 
-Assembly make_assembly(const Scenario &s, const BuildProgress &progress, bool force) {
+Assembly make_assembly(const Scenario &s, const BuildProgress &progress, bool force,
+                       std::vector<std::string> *warnings) {
     const std::string &m = s.packing.method;
     if (m == "square")
         return lattice(s, false);
@@ -260,10 +330,12 @@ Assembly make_assembly(const Scenario &s, const BuildProgress &progress, bool fo
         return lattice(s, true);
     if (m == "file")
         return from_file(s);
-    return gravity_deposition(s, progress, force);
+    return gravity_deposition(s, progress, force, warnings);
 }
 
-BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force) {
+BuiltWorld build_world(const Scenario &s, const Assembly &uncut, bool force,
+                       const BuildProgress &progress) {
+    const Assembly a = cut_slope(s, uncut);
     BuiltWorld out{World(world_def(s)), {}, {}};
     World &w = out.world;
     w.particles.reserve(a.size());
@@ -285,6 +357,9 @@ BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force) {
         out.warnings.push_back("run.dt " + fmt(s.run.dt) + " s is above " + detail + " (forced)");
     else if (s.run.dt > 0.8 * limit)
         out.warnings.push_back("run.dt " + fmt(s.run.dt) + " s is within 20 % of " + detail);
+    stabilise(s, w, progress);
+    if (s.shaking.amplitude > 0.0 && s.shaking.input == "base_layer")
+        drive_base_layer(s, w);
     return out;
 }
 

@@ -33,8 +33,10 @@ using BuildProgress = std::function<void(double time, double max_speed)>;
 WorldDef world_def(const Scenario &s);
 
 // The assembly of the scenario: deposited and settled, a lattice, or read from a file.
-// Gravity deposition refuses a dt above its stability estimate unless `force`.
-Assembly make_assembly(const Scenario &s, const BuildProgress &progress = {}, bool force = false);
+// Gravity deposition refuses a dt above its stability estimate unless `force`, and appends
+// a warning to `warnings` (when given) for a dt within 20 % of it.
+Assembly make_assembly(const Scenario &s, const BuildProgress &progress = {}, bool force = false,
+                       std::vector<std::string> *warnings = nullptr);
 
 // A world holding the assembly (plus the rough floor's grains when box.floor = "rough"),
 // initialised and ready to step. Refuses a dt above the stability limit unless `force`.
@@ -43,7 +45,15 @@ struct BuiltWorld {
     StabilityLimit limit;
     std::vector<std::string> warnings;
 };
-BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force = false);
+// The cut ([cut]) is applied to the assembly first; a stabilising stage ([stabilise]) is run
+// before returning, after which the clock stands at zero; with base-layer shaking, the disks
+// touching the floor are made to move with the base.
+BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force = false,
+                       const BuildProgress &progress = {});
+
+// Height of the surface the disks rest on: 0 for the flat floor, the tops of the grains
+// (their radius, centres at z = 0) for the rough one.
+double floor_level(const Scenario &s);
 
 // The storage index of each [[probe]]'s disk: the disk with the given id, or the disk whose
 // centre is nearest to (x, z). A probe outside the domain (left of the box, beyond the end of

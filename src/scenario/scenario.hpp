@@ -66,6 +66,31 @@ struct BondSpec {
     double form_at = 0.0;       // s: when the bonds are formed
 };
 
+// Horizontal base shaking (docs/physics.md, "Base shaking"): the base acceleration
+// A sin(2 pi f (t - start)), tapered in and out over ramp_cycles cycles.
+struct ShakingSpec {
+    double amplitude = 0.0;           // m/s^2; 0: no shaking (the paper's case c: 8.0)
+    double frequency = 2.0;           // Hz
+    double start = 0.0;               // s
+    double duration = 0.0;            // s; 0: until the end of the run
+    double ramp_cycles = 1.0;         // cycles of cosine taper at each end
+    std::string input = "base_layer"; // base_layer | floor | inertial
+};
+
+// A bank: the disks whose centre lies above a slope through the lower right corner of the
+// packing are removed.
+struct CutSpec {
+    double angle_deg = 0.0; // slope angle; 0: no cut
+};
+
+// A stabilising stage before t = 0: bonds formed and unbreakable, walls as at the start, no
+// shaking; it ends after `duration`, or earlier once no disk moves faster than rest_speed.
+// Then the bonds are re-referenced (passive again) and the clock starts at zero.
+struct StabiliseSpec {
+    double duration = 0.0;   // s; 0: no stabilising stage
+    double rest_speed = 0.0; // m/s; 0: always run the whole duration
+};
+
 // A recording point, as an accelerometer in a shaking-table model: one disk, given by its
 // id, or the disk whose centre is nearest to (x, z) when the run starts.
 struct ProbeSpec {
@@ -92,6 +117,9 @@ struct Scenario {
     BoxSpec box;
     ContactSpec contact;
     BondSpec bonds;
+    ShakingSpec shaking;
+    CutSpec cut;
+    StabiliseSpec stabilise;
     std::vector<ProbeSpec> probes; // [[probe]]
     OutputSpec output;
 };

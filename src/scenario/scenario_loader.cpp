@@ -224,6 +224,18 @@ const std::vector<KeyDesc> &keys() {
         MDEM_KEY(bonds.friction_deg, "deg", closed_open(0, 90)),
         MDEM_KEY(bonds.form_at, "s", ge(0)),
 
+        MDEM_KEY(shaking.amplitude, "m/s^2", ge(0)),
+        MDEM_KEY(shaking.frequency, "Hz", gt(0)),
+        MDEM_KEY(shaking.start, "s", ge(0)),
+        MDEM_KEY(shaking.duration, "s", ge(0)),
+        MDEM_KEY(shaking.ramp_cycles, "cycles", ge(0)),
+        MDEM_KEY(shaking.input, "", one_of({"base_layer", "floor", "inertial"})),
+
+        MDEM_KEY(cut.angle_deg, "deg", closed_open(0, 90)),
+
+        MDEM_KEY(stabilise.duration, "s", ge(0)),
+        MDEM_KEY(stabilise.rest_speed, "m/s", ge(0)),
+
         MDEM_KEY(output.dir, "", any()),
         MDEM_KEY(output.every, "s", ge(0)),
         MDEM_KEY(output.timeseries_every, "s", gt(0)),

@@ -23,9 +23,15 @@ TEST(Packing, RadiiFollowTheTruncatedNormalDistribution) {
     }
     const double mean = s / n;
     const double sd = std::sqrt(s2 / n - mean * mean);
-    // Truncation at +-3.3 sigma changes the moments by less than 0.1 %; 4 standard errors.
+    // Symmetric truncation at +-a sigma keeps the mean and scales the variance by
+    // 1 - 2 a phi(a) / (2 Phi(a) - 1); here a = 3.33, a factor 0.9948 on the std.
+    const double a = (spec.max - spec.mean) / spec.std;
+    const double phi = std::exp(-0.5 * a * a) / std::sqrt(2.0 * std::numbers::pi);
+    const double sd_truncated =
+        spec.std * std::sqrt(1.0 - 2.0 * a * phi / std::erf(a / std::numbers::sqrt2));
+    // Four standard errors of the sample mean and of the sample standard deviation.
     EXPECT_NEAR(mean, spec.mean, 4.0 * spec.std / std::sqrt(double(n)));
-    EXPECT_NEAR(sd, spec.std, 4.0 * spec.std / std::sqrt(2.0 * double(n)) + 1e-3 * spec.std);
+    EXPECT_NEAR(sd, sd_truncated, 4.0 * spec.std / std::sqrt(2.0 * double(n)));
     // Seeded: the same seed gives the same radii.
     EXPECT_EQ(sample_radii(spec, 100, 3), std::vector<double>(r.begin(), r.begin() + 100));
 }

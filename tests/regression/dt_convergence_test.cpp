@@ -20,13 +20,13 @@ struct Outcome {
 };
 
 Outcome collapse(const Assembly &a, double dt) {
-    Scenario s = load_scenario(std::string(MDEM_SOURCE_DIR) + "/examples/cliff_conventional.toml",
-                               {"run.dt=" + std::to_string(dt)});
+    Scenario s = load_scenario(std::string(MDEM_SOURCE_DIR) + "/examples/cliff_conventional.toml");
+    s.run.dt = dt;
     BuiltWorld b = build_world(s, a);
     const auto steps = static_cast<long>(std::llround(s.run.duration / dt));
     for (long k = 0; k < steps; ++k)
         b.world.step();
-    const double level = s.box.floor == "rough" ? s.packing.radius.mean : 0.0;
+    const double level = floor_level(s);
     return {deposit_angle(b.world.particles, level).angle_deg, runout(b.world.particles, level)};
 }
 

@@ -239,7 +239,7 @@ TEST(ScenarioLoader, ListsTheKeysOfTheTableWhenNoKeyIsClose) {
               "duration, gravity, skin");
     EXPECT_EQ(error_of("[completely_different]\n"),
               "cliff.toml: completely_different: unknown table; the tables are run, packing, "
-              "box, contact, bonds, output, probe");
+              "box, contact, bonds, shaking, cut, stabilise, output, probe");
     EXPECT_EQ(error_of("[bonds]\nwhatever_this_is = 5\n"),
               "cliff.toml: bonds.whatever_this_is: unknown key; the keys of [bonds] are enabled, "
               "dcr1, dcr2, kcn, kcs, cohesion, friction_deg, form_at");

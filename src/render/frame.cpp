@@ -1,0 +1,292 @@
+#include "render/frame.hpp"
+
+#include "io/atomic_file.hpp"
+#include "io/vtp_reader.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+namespace fs = std::filesystem;
+
+namespace mdem {
+
+std::size_t RenderFrame::add_disk(double px, double pz, double radius, double v, double moved,
+                                  bool is_fixed, std::int64_t disk_id) {
+    x.push_back(px);
+    z.push_back(pz);
+    r.push_back(radius);
+    speed.push_back(v);
+    displacement.push_back(moved);
+    fixed.push_back(is_fixed ? 1 : 0);
+    id.push_back(disk_id >= 0 ? disk_id : static_cast<std::int64_t>(x.size() - 1));
+    return x.size() - 1;
+}
+
+double RenderFrame::mean_radius() const {
+    double sum = 0.0, all = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+        all += r[i];
+        if (!fixed[i]) {
+            sum += r[i];
+            ++n;
+        }
+    }
+    if (n > 0)
+        return sum / static_cast<double>(n);
+    return size() > 0 ? all / static_cast<double>(size()) : 0.0;
+}
+
+double RenderFrame::max_speed() const {
+    double v = 0.0;
+    for (std::size_t i = 0; i < size(); ++i)
+        if (!fixed[i] && std::isfinite(speed[i]))
+            v = std::max(v, speed[i]);
+    return v;
+}
+
+RenderFrame frame_from_world(const World &world, const std::vector<CrackEvent> &cracks) {
+    const ParticleStore &p = world.particles;
+    RenderFrame f;
+    f.time = world.time();
+    std::vector<std::int64_t> index_of(p.size(), -1);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!p.active[i])
+            continue;
+        index_of[i] = static_cast<std::int64_t>(
+            f.add_disk(p.x[i], p.z[i], p.r[i], std::hypot(p.vx[i], p.vz[i]),
+                       std::hypot(p.x[i] - p.x0[i], p.z[i] - p.z0[i]), p.fixed[i] != 0, p.id[i]));
+    }
+    f.has_bonds = world.def().bonds;
+    for (const Bond &b : world.bonds().bonds())
+        if (index_of[b.i] >= 0 && index_of[b.j] >= 0)
+            f.bonds.emplace_back(static_cast<std::uint32_t>(index_of[b.i]),
+                                 static_cast<std::uint32_t>(index_of[b.j]));
+    for (const CrackEvent &c : cracks)
+        if (c.time <= f.time)
+            f.cracks.push_back(c);
+    return f;
+}
+
+namespace {
+
+[[noreturn]] void fail(const fs::path &file, const std::string &what) {
+    throw IoError(file.string() + ": " + what);
+}
+
+std::vector<std::string_view> split(std::string_view line) {
+    std::vector<std::string_view> out;
+    std::size_t start = 0;
+    for (;;) {
+        const std::size_t comma = line.find(',', start);
+        out.push_back(line.substr(start, comma == std::string_view::npos ? comma : comma - start));
+        if (comma == std::string_view::npos)
+            return out;
+        start = comma + 1;
+    }
+}
+
+template <class T> T number(std::string_view s, const fs::path &file, std::size_t line) {
+    T v{};
+    const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (res.ec != std::errc() || res.ptr != s.data() + s.size())
+        fail(file, "line " + std::to_string(line) + ": bad number '" + std::string(s) + "'");
+    return v;
+}
+
+const VtpArray &need(const VtpData &d, std::string_view name, std::size_t components,
+                     const fs::path &file) {
+    const VtpArray *a = d.point_array(name);
+    if (a == nullptr)
+        fail(file, "no point array '" + std::string(name) + "'");
+    if (static_cast<std::size_t>(a->components) != components)
+        fail(file, "point array '" + std::string(name) + "' has " + std::to_string(a->components) +
+                       " components, expected " + std::to_string(components));
+    return *a;
+}
+
+std::vector<std::int64_t> ints(const VtpArray &a, const fs::path &file) {
+    try {
+        return a.as_int64();
+    } catch (const std::invalid_argument &e) {
+        fail(file, e.what());
+    }
+}
+
+RenderFrame read_particles(const fs::path &file, double time) {
+    const VtpData d = read_vtp(file);
+    const std::size_t n = d.point_count();
+    const std::vector<double> r = need(d, "radius", 1, file).as_double();
+    const std::vector<double> v = need(d, "speed", 1, file).as_double();
+    const std::vector<double> moved = need(d, "displacement_magnitude", 1, file).as_double();
+    const std::vector<std::int64_t> id = ints(need(d, "id", 1, file), file);
+    std::vector<std::int64_t> fixed(n, 0);
+    if (const VtpArray *a = d.point_array("fixed"))
+        fixed = ints(*a, file);
+    RenderFrame f;
+    f.time = time;
+    if (const VtpArray *tv = d.field_array("TimeValue"); tv && tv->values() == 1)
+        f.time = tv->as_double()[0];
+    for (std::size_t k = 0; k < n; ++k)
+        f.add_disk(d.points[3 * k], d.points[3 * k + 2], r[k], v[k], moved[k], fixed[k] != 0,
+                   id[k]);
+    return f;
+}
+
+void read_bonds(const fs::path &file, RenderFrame &f) {
+    const VtpData d = read_vtp(file);
+    const std::vector<std::int64_t> id = ints(need(d, "id", 1, file), file);
+    std::unordered_map<std::int64_t, std::uint32_t> index_of;
+    for (std::size_t i = 0; i < f.size(); ++i)
+        index_of.emplace(f.id[i], static_cast<std::uint32_t>(i));
+    std::vector<std::pair<std::int64_t, std::int64_t>> lines;
+    try {
+        lines = d.line_pairs();
+    } catch (const std::invalid_argument &e) {
+        fail(file, e.what());
+    }
+    f.has_bonds = true;
+    f.bonds.reserve(lines.size());
+    for (const auto &[a, b] : lines) {
+        const auto ia = index_of.find(id[static_cast<std::size_t>(a)]);
+        const auto ib = index_of.find(id[static_cast<std::size_t>(b)]);
+        if (ia == index_of.end() || ib == index_of.end())
+            fail(file, "a bond joins disk " + std::to_string(id[static_cast<std::size_t>(a)]) +
+                           " and disk " + std::to_string(id[static_cast<std::size_t>(b)]) +
+                           ", not both in the particle frame of the same time");
+        f.bonds.emplace_back(ia->second, ib->second);
+    }
+}
+
+std::vector<CrackEvent> read_cracks_vtp(const fs::path &file) {
+    const VtpData d = read_vtp(file);
+    const std::size_t n = d.point_count();
+    std::vector<CrackEvent> out(n);
+    if (n == 0)
+        return out;
+    const std::vector<std::int64_t> mode = ints(need(d, "mode", 1, file), file);
+    const std::vector<double> when = need(d, "time", 1, file).as_double();
+    const std::vector<double> dir = need(d, "bond_direction", 3, file).as_double();
+    const std::vector<std::int64_t> ii = ints(need(d, "id_i", 1, file), file);
+    const std::vector<std::int64_t> jj = ints(need(d, "id_j", 1, file), file);
+    for (std::size_t k = 0; k < n; ++k) {
+        if (mode[k] != 1 && mode[k] != 2)
+            fail(file, "crack " + std::to_string(k) + " has mode " + std::to_string(mode[k]) +
+                           " (1 tension, 2 shear)");
+        out[k] = CrackEvent{when[k],
+                            ii[k],
+                            jj[k],
+                            d.points[3 * k],
+                            d.points[3 * k + 2],
+                            dir[3 * k],
+                            dir[3 * k + 2],
+                            mode[k] == 1 ? BreakMode::tension : BreakMode::shear};
+    }
+    return out;
+}
+
+// The file of a .pvd collection whose time matches t (within a relative 1e-9), or empty.
+fs::path matching(const std::vector<std::pair<double, std::string>> &list, double t,
+                  const fs::path &base) {
+    for (const auto &[time, file] : list)
+        if (std::abs(time - t) <= 1e-9 * std::max(1.0, std::abs(t)))
+            return base / file;
+    return {};
+}
+
+} // namespace
+
+std::vector<CrackEvent> read_cracks_csv(const fs::path &path) {
+    const std::string text = read_file_text(path);
+    std::vector<CrackEvent> out;
+    std::size_t pos = 0, line_no = 0;
+    bool header = true;
+    while (pos < text.size()) {
+        std::size_t end = text.find('\n', pos);
+        if (end == std::string::npos)
+            end = text.size();
+        std::string_view line(text.data() + pos, end - pos);
+        pos = end + 1;
+        ++line_no;
+        if (!line.empty() && line.back() == '\r')
+            line.remove_suffix(1);
+        if (line.empty())
+            continue;
+        const auto f = split(line);
+        if (header) {
+            header = false;
+            if (line != "time,id_i,id_j,x,z,nx,nz,mode")
+                fail(path, "line 1: expected the header time,id_i,id_j,x,z,nx,nz,mode");
+            continue;
+        }
+        if (f.size() != 8)
+            fail(path, "line " + std::to_string(line_no) + ": expected 8 fields, got " +
+                           std::to_string(f.size()));
+        CrackEvent c{};
+        c.time = number<double>(f[0], path, line_no);
+        c.id_i = number<std::int64_t>(f[1], path, line_no);
+        c.id_j = number<std::int64_t>(f[2], path, line_no);
+        c.x = number<double>(f[3], path, line_no);
+        c.z = number<double>(f[4], path, line_no);
+        c.nx = number<double>(f[5], path, line_no);
+        c.nz = number<double>(f[6], path, line_no);
+        if (f[7] == "tension")
+            c.mode = BreakMode::tension;
+        else if (f[7] == "shear")
+            c.mode = BreakMode::shear;
+        else
+            fail(path, "line " + std::to_string(line_no) + ": unknown mode '" + std::string(f[7]) +
+                           "' (tension or shear)");
+        out.push_back(c);
+    }
+    if (header)
+        fail(path, "empty file (no header)");
+    std::stable_sort(out.begin(), out.end(),
+                     [](const CrackEvent &a, const CrackEvent &b) { return a.time < b.time; });
+    return out;
+}
+
+std::vector<RenderFrame> frames_from_run(const fs::path &run_dir) {
+    const fs::path pvd = run_dir / "particles.pvd";
+    if (!fs::exists(pvd))
+        throw IoError(pvd.string() + ": no such file (is " + run_dir.string() +
+                      " an mdem run directory with VTK output?)");
+    auto particles = read_pvd(pvd);
+    std::stable_sort(particles.begin(), particles.end(),
+                     [](const auto &a, const auto &b) { return a.first < b.first; });
+    std::vector<std::pair<double, std::string>> bonds, crack_frames;
+    if (fs::exists(run_dir / "bonds.pvd"))
+        bonds = read_pvd(run_dir / "bonds.pvd");
+    const bool have_csv = fs::exists(run_dir / "cracks.csv");
+    std::vector<CrackEvent> cracks;
+    if (have_csv)
+        cracks = read_cracks_csv(run_dir / "cracks.csv");
+    else if (fs::exists(run_dir / "cracks.pvd"))
+        crack_frames = read_pvd(run_dir / "cracks.pvd");
+
+    std::vector<RenderFrame> frames;
+    frames.reserve(particles.size());
+    for (const auto &[t, file] : particles) {
+        RenderFrame f = read_particles(run_dir / file, t);
+        if (const fs::path b = matching(bonds, t, run_dir); !b.empty())
+            read_bonds(b, f);
+        if (have_csv) {
+            for (const CrackEvent &c : cracks)
+                if (c.time <= f.time)
+                    f.cracks.push_back(c);
+        } else if (const fs::path c = matching(crack_frames, t, run_dir); !c.empty()) {
+            f.cracks = read_cracks_vtp(c);
+        }
+        if (!bonds.empty() || have_csv || !crack_frames.empty())
+            f.has_bonds = true;
+        frames.push_back(std::move(f));
+    }
+    return frames;
+}
+
+} // namespace mdem

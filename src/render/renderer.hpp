@@ -1,0 +1,127 @@
+// Pictures of a frame as in the paper's figures, drawn with cairo and written as PNG:
+//   speed         disks filled by speed, perceptual colour map and colour bar (Figs. 7B, 8B)
+//   displacement  disks shaded dark where they moved more than a threshold (Fig. 11)
+//   bonds         the intact bond network, broken bonds absent (Fig. 10 B)
+//   cracks        the crack map, tension thin and shear bold (Fig. 9)
+// Every picture has a title (view and case), the time, a scale bar and axes in metres, a
+// legend, and the floor and walls; z is up and the aspect is 1:1. Rendering is a pure
+// function of its arguments: the frame, the scene (the box, filled by the caller) and the
+// options (size, the extent and colour scale shared by the frames of a run).
+#pragma once
+
+#include "render/frame.hpp"
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <limits>
+#include <optional>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+
+namespace mdem {
+
+// A failure of rendering that is not a file error (e.g. ffmpeg missing or failing).
+class RenderError : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+enum class View : std::uint8_t { speed, displacement, bonds, cracks };
+inline constexpr std::array<View, 4> all_views = {View::speed, View::displacement, View::bonds,
+                                                  View::cracks};
+std::string_view view_name(View v);
+std::optional<View> view_from_name(std::string_view name);
+
+// The box a run's disks live in (mdem's BoxDef): the left wall at x = 0, the right wall at
+// x = box_width, the floor (the bottom wall) at z = floor_level from x = 0 to
+// box_width + floor_length. A wall removed at time T is drawn dashed from T on.
+struct RenderScene {
+    std::string case_name;                                             // in every title
+    double box_width = 10.0;                                           // m
+    double floor_length = 20.0;                                        // m beyond the right wall
+    double floor_level = 0.0;                                          // m, z of the bottom wall
+    bool floor = true, left_wall = true, right_wall = true;            // present at the start
+    double left_removed_at = std::numeric_limits<double>::infinity();  // s
+    double right_removed_at = std::numeric_limits<double>::infinity(); // s
+
+    bool left_at(double t) const { return left_wall && t < left_removed_at; }
+    bool right_at(double t) const { return right_wall && t < right_removed_at; }
+};
+
+// The region of the (x, z) plane drawn, m.
+struct Extent {
+    double xmin = 0.0, xmax = 0.0, zmin = 0.0, zmax = 0.0;
+    bool empty() const { return !(xmax > xmin && zmax > zmin); }
+};
+
+// The union of the mobile disks of all frames, the floor level and the left wall, plus a
+// margin: the extent that keeps the view fixed across a run.
+Extent run_extent(std::span<const RenderFrame> frames, const RenderScene &scene);
+
+struct RenderOptions {
+    int width = 1600;       // px; the height follows from the extent (1:1 aspect)
+    Extent extent;          // empty: the extent of the frame alone (run_extent of it)
+    double speed_max = 0.0; // m/s, top of the colour bar; 0: the frame's largest, rounded up
+    double threshold = 0.0; // m, displacement view; 0: half the frame's mean radius
+    int time_decimals = 2;  // of the time label "t = 0.40 s"
+};
+
+// Options shared by all frames of a run: the run's extent, the colour bar from 0 to the
+// largest speed of any frame rounded up to a tick, the threshold given (0: half the mean
+// radius of the first frame), and enough time decimals to tell the frames apart.
+RenderOptions run_options(std::span<const RenderFrame> frames, const RenderScene &scene,
+                          int width = 1600, double threshold = 0.0);
+
+// The smallest "nice" tick step (1, 2, 2.5 or 5 times a power of ten) that divides `range`
+// into at most `ticks` intervals; and `value` rounded up to a multiple of that step.
+double nice_step(double range, int ticks);
+double nice_ceil(double value, int ticks = 5);
+
+// The perceptual colour map (viridis), t in [0, 1] clamped; components in [0, 1].
+struct Rgb {
+    double r, g, b;
+};
+Rgb colour_map(double t);
+
+// Exact pixel colours of the pictures, for tests and documentation.
+namespace palette {
+inline constexpr Rgb moved = {0.20, 0.22, 0.28};       // displacement: moved more than X
+inline constexpr Rgb still = {0.88, 0.88, 0.86};       // displacement: moved less
+inline constexpr Rgb fixed_grain = {0.62, 0.60, 0.56}; // floor grains, every view
+inline constexpr Rgb bond = {0.10, 0.12, 0.20};        // bond lines
+inline constexpr Rgb tension = {0.05, 0.25, 0.70};     // tension cracks (thin)
+inline constexpr Rgb shear = {0.75, 0.06, 0.06};       // shear cracks (bold)
+} // namespace palette
+
+// Line widths of the crack map at a picture width (px): tension thin, shear bold.
+double tension_line_width(int width);
+double shear_line_width(int width);
+
+// The picture as PNG bytes, and written to `out` (atomically). Throws RenderError if cairo
+// fails, IoError if the file cannot be written.
+std::string render_png(const RenderFrame &frame, View view, const RenderScene &scene,
+                       const RenderOptions &options);
+void render_view(const RenderFrame &frame, View view, const RenderScene &scene,
+                 const RenderOptions &options, const std::filesystem::path &out);
+
+// Where a point (x, z) of the plane lands in the picture of these options (px, from the
+// top left), and the picture's size: for tests that look at given places.
+struct PictureGeometry {
+    int width = 0, height = 0;
+    double left = 0.0, top = 0.0; // plot area origin, px
+    double scale = 0.0;           // px per metre
+    Extent extent;
+    double px(double x) const { return left + (x - extent.xmin) * scale; }
+    double py(double z) const { return top + (extent.zmax - z) * scale; }
+};
+PictureGeometry picture_geometry(const RenderFrame &frame, const RenderScene &scene,
+                                 const RenderOptions &options);
+
+// The text of the time label of a frame, e.g. "t = 0.40 s", and the time as used in file
+// names ("0.40").
+std::string time_text(double t, int decimals);
+
+} // namespace mdem
