@@ -2,6 +2,7 @@
 
 #include "analysis/deposit.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/network_vtk.hpp"
 #include "io/vtk_writer.hpp"
 #include "scenario/builder.hpp"
@@ -140,6 +141,76 @@ void Recorder::write_tables() const {
 
 void Recorder::finish(const World &) {
     write_tables();
+}
+
+void Recorder::write_inspection_frame(const World &w, const std::string &name) const {
+    write_file_atomic(dir_ / name, particles_to_vtp(w.particles, w.time()));
+}
+
+namespace {
+void put_frames(ByteWriter &w, const std::vector<std::pair<double, std::string>> &frames) {
+    w.put<std::uint64_t>(frames.size());
+    for (const auto &[t, name] : frames) {
+        w.put(t);
+        w.put_string(name);
+    }
+}
+std::vector<std::pair<double, std::string>> get_frames(ByteReader &r) {
+    std::vector<std::pair<double, std::string>> frames(
+        static_cast<std::size_t>(r.get<std::uint64_t>()));
+    for (auto &[t, name] : frames) {
+        t = r.get<double>();
+        name = r.get_string();
+    }
+    return frames;
+}
+} // namespace
+
+std::string Recorder::save_state() const {
+    ByteWriter w;
+    w.put_vector(probes_);
+    put_frames(w, particle_frames_);
+    put_frames(w, bond_frames_);
+    put_frames(w, crack_frames_);
+    w.put<std::uint64_t>(cracks_.size());
+    for (const CrackEvent &c : cracks_) { // field by field: the struct has padding
+        w.put(c.time);
+        w.put(c.id_i);
+        w.put(c.id_j);
+        w.put(c.x);
+        w.put(c.z);
+        w.put(c.nx);
+        w.put(c.nz);
+        w.put(static_cast<std::uint8_t>(c.mode));
+    }
+    w.put_string(timeseries_);
+    w.put_string(probes_csv_);
+    return w.bytes();
+}
+
+void Recorder::restore_state(const std::string &bytes) {
+    ByteReader r(bytes, (dir_ / "checkpoint.bin").string());
+    probes_ = r.get_vector<std::size_t>();
+    if (probes_.size() != s_.probes.size())
+        r.fail("its probes do not match the scenario's");
+    particle_frames_ = get_frames(r);
+    bond_frames_ = get_frames(r);
+    crack_frames_ = get_frames(r);
+    cracks_.resize(static_cast<std::size_t>(r.get<std::uint64_t>()));
+    for (CrackEvent &c : cracks_) {
+        c.time = r.get<double>();
+        c.id_i = r.get<std::int64_t>();
+        c.id_j = r.get<std::int64_t>();
+        c.x = r.get<double>();
+        c.z = r.get<double>();
+        c.nx = r.get<double>();
+        c.nz = r.get<double>();
+        c.mode = static_cast<BreakMode>(r.get<std::uint8_t>());
+    }
+    timeseries_ = r.get_string();
+    probes_csv_ = r.get_string();
+    if (!r.at_end())
+        r.fail("recorder data after the end");
 }
 
 } // namespace mdem::app

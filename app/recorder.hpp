@@ -28,12 +28,18 @@ public:
     void finish(const World &w);
 
     const std::vector<CrackEvent> &cracks() const { return cracks_; }
+    // Writes the tables as they stand (an interrupted or failed run keeps what it had).
+    void write_tables() const;
+    // A frame of the state now, outside the schedule, to `name` (for inspection).
+    void write_inspection_frame(const World &w, const std::string &name) const;
+    // The recorder's whole state, for a checkpoint, and its restoration on resume.
+    std::string save_state() const;
+    void restore_state(const std::string &bytes);
     BlockStats blocks(const World &w) const;
 
 private:
     void write_frame(const World &w);
     void add_row(const World &w);
-    void write_tables() const;
 
     std::filesystem::path dir_;
     const Scenario &s_;

@@ -5,6 +5,7 @@
 #include "analysis/deposit.hpp"
 #include "io/assembly_csv.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "mdem/version.hpp"
 #include "scenario/builder.hpp"
 #include "scenario/scenario_loader.hpp"
@@ -13,9 +14,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <unistd.h>
 
@@ -98,27 +101,61 @@ int report_error(const std::exception &e) {
 
 } // namespace
 
-int run_command(const RunOptions &opt) {
-    Scenario s;
+namespace {
+
+volatile std::sig_atomic_t g_signal = 0;
+extern "C" void on_signal(int sig) {
+    g_signal = sig;
+}
+
+// While a run steps, Ctrl-C and SIGTERM ask it to stop at the end of the step.
+class SignalGuard {
+public:
+    SignalGuard() {
+        g_signal = 0;
+        struct sigaction sa {};
+        sa.sa_handler = on_signal;
+        sigemptyset(&sa.sa_mask);
+        sigaction(SIGINT, &sa, &old_int_);
+        sigaction(SIGTERM, &sa, &old_term_);
+    }
+    ~SignalGuard() {
+        sigaction(SIGINT, &old_int_, nullptr);
+        sigaction(SIGTERM, &old_term_, nullptr);
+    }
+    SignalGuard(const SignalGuard &) = delete;
+    SignalGuard &operator=(const SignalGuard &) = delete;
+
+private:
+    struct sigaction old_int_ {
+    }, old_term_{};
+};
+
+// A run ready to step: new (packed, built, stabilised) or resumed from its checkpoint.
+struct Prepared {
+    Scenario scenario;
     fs::path dir;
+    std::optional<World> world;
+    std::vector<std::size_t> probes;
+    std::string recorder_state; // empty for a new run
+    double stability_limit = 0.0;
+};
+
+int prepare_new(const RunOptions &opt, Progress &progress, Prepared &p) {
+    Scenario &s = p.scenario;
     try {
         s = load_scenario(opt.scenario, opt.sets);
-        dir = !opt.out_dir.empty()    ? fs::path(opt.out_dir)
-              : !s.output.dir.empty() ? fs::path(s.output.dir)
-                                      : fs::path("runs") / s.name;
-        if (fs::exists(dir) && !fs::is_empty(dir) && !opt.overwrite)
-            prepare_run_dir(dir, false); // fail early, before any packing work
+        p.dir = !opt.out_dir.empty()    ? fs::path(opt.out_dir)
+                : !s.output.dir.empty() ? fs::path(s.output.dir)
+                                        : fs::path("runs") / s.name;
+        if (fs::exists(p.dir) && !fs::is_empty(p.dir) && !opt.overwrite)
+            prepare_run_dir(p.dir, false); // fail early, before any packing work
     } catch (const std::exception &e) {
         return report_error(e);
     }
-
-    Progress progress(!opt.quiet);
-    Assembly assembly;
-    std::optional<BuiltWorld> built;
-    std::vector<std::size_t> probes;
     std::vector<std::string> warnings;
     try {
-        assembly = make_assembly(
+        const Assembly assembly = make_assembly(
             s,
             [&](double t, double v) {
                 progress.show("settling the packing: t = " + fixed(t, 2) + " s, largest speed " +
@@ -126,41 +163,186 @@ int run_command(const RunOptions &opt) {
             },
             opt.force, &warnings);
         progress.done();
-        built.emplace(build_world(s, assembly, opt.force, [&](double t, double v) {
+        BuiltWorld built = build_world(s, assembly, opt.force, [&](double t, double v) {
             progress.show("stabilising: t = " + fixed(t, 2) + " s, largest speed " + fixed(v, 4) +
                           " m/s");
-        }));
+        });
         progress.done();
-        probes = resolve_probes(s, built->world);
-        prepare_run_dir(dir, opt.overwrite);
+        p.probes = resolve_probes(s, built.world);
+        p.stability_limit = built.limit.dt;
+        warnings.insert(warnings.end(), built.warnings.begin(), built.warnings.end());
+        p.world.emplace(std::move(built.world));
+        prepare_run_dir(p.dir, opt.overwrite);
+        fs::create_directories(p.dir / "snapshots");
+        write_file_atomic(p.dir / "scenario.toml", resolved_scenario(s));
+    } catch (const IoError &e) {
+        progress.done();
+        std::cerr << "mdem: error: " << e.what() << "\n";
+        return 1;
+    } catch (const fs::filesystem_error &e) {
+        progress.done();
+        std::cerr << "mdem: error: " << e.what() << "\n";
+        return 1;
     } catch (const std::exception &e) {
         progress.done();
         return report_error(e);
     }
-    World &w = built->world;
-    w.profiling = opt.profile;
-    warnings.insert(warnings.end(), built->warnings.begin(), built->warnings.end());
     for (const auto &warn : warnings)
         std::cerr << "mdem: warning: " << warn << "\n";
+    return 0;
+}
 
+int prepare_resume(const RunOptions &opt, Prepared &p) {
+    try {
+        p.dir = opt.resume;
+        const fs::path ckpt = p.dir / "checkpoint.bin";
+        if (!fs::exists(ckpt))
+            throw ScenarioError(p.dir.string() + ": no checkpoint.bin to resume from");
+        p.scenario = load_scenario((p.dir / "scenario.toml").string());
+        Checkpoint c = load_checkpoint(ckpt, std::string(mdem::version));
+        p.world.emplace(world_def(p.scenario));
+        p.world->restore(std::move(c.world));
+        p.recorder_state = std::move(c.extra);
+        p.stability_limit = stability_limit(*p.world).dt;
+        if (fs::exists(p.dir / "summary.json"))
+            throw ScenarioError(p.dir.string() + ": the run is already complete (summary.json)");
+    } catch (const std::exception &e) {
+        return report_error(e);
+    }
+    return 0;
+}
+
+void write_summary(const Prepared &p, const World &w, const Recorder &rec, double wall,
+                   std::uint64_t steps_here) {
+    const Scenario &s = p.scenario;
+    const double level = floor_level(s);
+    const SurfaceFit fit = deposit_angle(w.particles, level);
+    const auto n = w.particles.mobile_count();
+    nlohmann::ordered_json j;
+    j["particles"] = n;
+    j["steps"] = w.steps();
+    j["sim_time"] = w.time();
+    j["wall_seconds"] = wall;
+    j["particle_steps_per_second"] =
+        static_cast<double>(n) * static_cast<double>(steps_here) / std::max(wall, 1e-12);
+    j["kinetic_energy"] = w.kinetic_energy();
+    j["runout"] = runout(w.particles, level);
+    j["deposit_angle_deg"] = fit.angle_deg;
+    j["deposit_fit"] = {{"x_from", fit.x_from},
+                        {"x_to", fit.x_to},
+                        {"columns", fit.points},
+                        {"height_max", fit.height_max}};
+    const BlockStats blocks = rec.blocks(w);
+    j["bonds_formed"] = w.bonds().formed_count();
+    j["bonds_intact"] = w.bonds().bonds().size();
+    j["cracks_tension"] = w.bonds().tension_breaks();
+    j["cracks_shear"] = w.bonds().shear_breaks();
+    j["blocks"] = w.bonds().formed() ? blocks.blocks : 0;
+    j["largest_block_fraction"] = w.bonds().formed() ? blocks.largest_fraction : 0.0;
+    j["contacts"] = w.contact_count();
+    j["lost"] = w.lost_count();
+    j["floor"] = s.box.floor;
+    j["dt"] = s.run.dt;
+    j["stability_limit_dt"] = p.stability_limit;
+    j["version"] = mdem::version;
+    j["git_hash"] = mdem::git_hash;
+    write_file_atomic(p.dir / "summary.json", j.dump(2) + "\n");
+}
+
+void print_profile(const World &w, double wall) {
+    const auto &prof = w.profile();
+    double sum = 0.0;
+    for (double v : prof.seconds)
+        sum += v;
+    std::cerr << "stage profile (" << w.steps() << " steps, " << fixed(wall, 3) << " s wall):\n";
+    for (std::size_t i = 0; i < StageProfile::count; ++i)
+        std::cerr << "  " << StageProfile::names[i] << ": " << fixed(prof.seconds[i], 4) << " s ("
+                  << fixed(100.0 * prof.seconds[i] / std::max(sum, 1e-12), 1) << " %)\n";
+}
+
+std::string blowup_cause(const Prepared &p) {
+    const double dt = p.scenario.run.dt;
+    if (dt > p.stability_limit)
+        return "run.dt " + fixed(dt * 1e3, 4) + " ms is above the stability limit " +
+               fixed(p.stability_limit * 1e3, 4) + " ms (forced): reduce run.dt";
+    return "run.dt " + fixed(dt * 1e3, 4) + " ms against a stability limit of " +
+           fixed(p.stability_limit * 1e3, 4) +
+           " ms at the start: more contacts per disk than then, or an overlap too deep "
+           "(disks placed inside each other); reduce run.dt or check the packing";
+}
+
+} // namespace
+
+int run_command(const RunOptions &opt) {
+    // A write past a file-size limit must fail as an error, not kill the process.
+    std::signal(SIGXFSZ, SIG_IGN);
+    Progress progress(!opt.quiet);
+    Prepared p;
+    if (const int rc = opt.resume.empty() ? prepare_new(opt, progress, p) : prepare_resume(opt, p))
+        return rc;
+    const Scenario &s = p.scenario;
+    World &w = *p.world;
+    w.profiling = opt.profile;
     const double dt = s.run.dt;
     const auto total = static_cast<std::uint64_t>(std::llround(s.run.duration / dt));
-    const double level = floor_level(s);
-
+    const std::uint64_t ckpt_every =
+        s.output.checkpoint_every > 0.0
+            ? std::max<std::uint64_t>(
+                  1, static_cast<std::uint64_t>(std::llround(s.output.checkpoint_every / dt)))
+            : 0;
+    const auto stop_at = opt.stop_at > 0.0
+                             ? static_cast<std::uint64_t>(std::llround(opt.stop_at / dt))
+                             : std::uint64_t{0};
+    const fs::path ckpt = p.dir / "checkpoint.bin";
     try {
-        fs::create_directories(dir / "snapshots");
-        write_file_atomic(dir / "scenario.toml", resolved_scenario(s));
-        Recorder rec(dir, s, probes);
-        rec.start(w);
+        Recorder rec(p.dir, s, p.probes);
+        if (p.recorder_state.empty())
+            rec.start(w);
+        else
+            rec.restore_state(p.recorder_state);
+        const auto checkpoint = [&] {
+            save_checkpoint(ckpt, w.state(), rec.save_state(), std::string(mdem::version));
+        };
 
+        SignalGuard guard;
+        const std::uint64_t first = w.steps() + 1;
         const auto t0 = std::chrono::steady_clock::now();
-        for (std::uint64_t k = 1; k <= total; ++k) {
+        for (std::uint64_t k = first; k <= total; ++k) {
             w.step();
             rec.after_step(w);
+            if (k % 16 == 0 || k == total) {
+                if (const auto b = w.find_blowup()) {
+                    progress.done();
+                    rec.write_tables();
+                    rec.write_inspection_frame(w, "blowup.vtp");
+                    std::cerr << "mdem: error: the run blew up at step " << k
+                              << " (t = " << fixed(w.time(), 4) << " s): disk "
+                              << w.particles.id[b->disk] << " has " << b->what
+                              << ". Likely cause: " << blowup_cause(p) << ". The state is in "
+                              << (p.dir / "blowup.vtp").string() << "\n";
+                    return 3;
+                }
+            }
+            if (ckpt_every && k % ckpt_every == 0 && k != total)
+                checkpoint();
+            if (g_signal != 0 || k == stop_at) {
+                progress.done();
+                checkpoint();
+                rec.write_tables();
+                const int sig = g_signal;
+                std::cerr << "mdem: "
+                          << (sig == SIGINT ? "interrupted"
+                              : sig         ? "terminated"
+                                            : "stopped")
+                          << " at t = " << fixed(w.time(), 4) << " s (step " << k << " of " << total
+                          << "); the outputs so far and a checkpoint are in " << p.dir.string()
+                          << "\nmdem: continue with: mdem run --resume " << p.dir.string() << "\n";
+                return sig ? 128 + sig : 4;
+            }
             if ((k & 255U) == 0) {
                 const double el =
                     std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-                const double rate = static_cast<double>(k) / std::max(el, 1e-9);
+                const double rate = static_cast<double>(k - first + 1) / std::max(el, 1e-9);
                 progress.show("t = " + fixed(w.time(), 3) + " / " + fixed(s.run.duration, 3) +
                               " s   " + fixed(rate, 0) + " steps/s   ETA " +
                               fixed(static_cast<double>(total - k) / rate, 0) + " s");
@@ -169,65 +351,23 @@ int run_command(const RunOptions &opt) {
         progress.done();
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
         rec.finish(w);
         if (s.output.final_csv)
-            write_file_atomic(dir / "final.csv", assembly_to_csv(assembly_from_store(w.particles)));
-
-        const SurfaceFit fit = deposit_angle(w.particles, level);
-        const auto n = w.particles.mobile_count();
-        nlohmann::ordered_json j;
-        j["particles"] = n;
-        j["steps"] = w.steps();
-        j["sim_time"] = w.time();
-        j["wall_seconds"] = wall;
-        j["particle_steps_per_second"] =
-            static_cast<double>(n) * static_cast<double>(w.steps()) / std::max(wall, 1e-12);
-        j["kinetic_energy"] = w.kinetic_energy();
-        j["runout"] = runout(w.particles, level);
-        j["deposit_angle_deg"] = fit.angle_deg;
-        j["deposit_fit"] = {{"x_from", fit.x_from},
-                            {"x_to", fit.x_to},
-                            {"columns", fit.points},
-                            {"height_max", fit.height_max}};
-        const BlockStats blocks = rec.blocks(w);
-        j["bonds_formed"] = w.bonds().formed_count();
-        j["bonds_intact"] = w.bonds().bonds().size();
-        j["cracks_tension"] = w.bonds().tension_breaks();
-        j["cracks_shear"] = w.bonds().shear_breaks();
-        j["blocks"] = w.bonds().formed() ? blocks.blocks : 0;
-        j["largest_block_fraction"] = w.bonds().formed() ? blocks.largest_fraction : 0.0;
-        j["contacts"] = w.contact_count();
-        j["lost"] = w.lost_count();
-        j["floor"] = s.box.floor;
-        j["dt"] = dt;
-        j["stability_limit_dt"] = built->limit.dt;
-        j["version"] = mdem::version;
-        j["git_hash"] = mdem::git_hash;
-        write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
-
-        if (opt.profile) {
-            const auto &prof = w.profile();
-            double sum = 0.0;
-            for (double v : prof.seconds)
-                sum += v;
-            std::cerr << "stage profile (" << w.steps() << " steps, " << fixed(wall, 3)
-                      << " s wall):\n";
-            for (std::size_t i = 0; i < StageProfile::count; ++i)
-                std::cerr << "  " << StageProfile::names[i] << ": " << fixed(prof.seconds[i], 4)
-                          << " s (" << fixed(100.0 * prof.seconds[i] / std::max(sum, 1e-12), 1)
-                          << " %)\n";
-        }
-        if (!opt.quiet)
-            std::cout << "mdem: " << n << " disks, " << w.steps() << " steps in " << fixed(wall, 2)
-                      << " s; deposit angle " << fixed(fit.angle_deg, 1) << " deg, runout "
+            write_file_atomic(p.dir / "final.csv",
+                              assembly_to_csv(assembly_from_store(w.particles)));
+        checkpoint();
+        write_summary(p, w, rec, wall, total - first + 1);
+        if (opt.profile)
+            print_profile(w, wall);
+        if (!opt.quiet) {
+            const double level = floor_level(s);
+            std::cout << "mdem: " << w.particles.mobile_count() << " disks, " << w.steps()
+                      << " steps in " << fixed(wall, 2) << " s; deposit angle "
+                      << fixed(deposit_angle(w.particles, level).angle_deg, 1) << " deg, runout "
                       << fixed(runout(w.particles, level), 2) << " m\nmdem: results in "
-                      << dir.string() << "\n";
-    } catch (const IoError &e) {
-        progress.done();
-        std::cerr << "mdem: error: " << e.what() << "\n";
-        return 1;
-    } catch (const fs::filesystem_error &e) {
+                      << p.dir.string() << "\n";
+        }
+    } catch (const std::exception &e) {
         progress.done();
         std::cerr << "mdem: error: " << e.what() << "\n";
         return 1;

@@ -17,6 +17,8 @@ struct RunOptions {
     bool overwrite = false;        // replace an existing run directory
     bool profile = false;          // print the time spent in each stage
     bool quiet = false;
+    std::string resume;   // a run directory to continue from its checkpoint
+    double stop_at = 0.0; // s: stop there as if interrupted (for tests); 0: never
 };
 
 struct PackOptions {
@@ -28,7 +30,8 @@ struct PackOptions {
     bool quiet = false;
 };
 
-// Exit codes: 0 done; 1 failed while running (I/O error); 2 bad input (nothing written).
+// Exit codes: 0 done; 1 failed while running (an I/O error); 2 bad input (nothing
+// written); 3 the state blew up; 4 stopped at --stop-at; 128 + signal when interrupted.
 int run_command(const RunOptions &opt);
 int pack_command(const PackOptions &opt);
 

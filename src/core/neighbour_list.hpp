@@ -29,6 +29,16 @@ public:
     const std::vector<PairContact> &pairs() const { return pairs_; }
     double skin() const { return skin_; }
     std::uint64_t rebuilds() const { return rebuilds_; }
+    // The positions at the last rebuild, against which the skin is measured.
+    const std::vector<double> &x_ref() const { return x_ref_; }
+    const std::vector<double> &z_ref() const { return z_ref_; }
+    // Restores a saved list exactly (checkpoints): pairs with their history and references.
+    void restore(std::vector<PairContact> pairs, std::vector<double> x_ref,
+                 std::vector<double> z_ref) {
+        pairs_ = std::move(pairs);
+        x_ref_ = std::move(x_ref);
+        z_ref_ = std::move(z_ref);
+    }
 
 private:
     double skin_;

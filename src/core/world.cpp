@@ -319,6 +319,56 @@ std::size_t World::contact_count() const {
     return c;
 }
 
+WorldState World::state() const {
+    WorldState st;
+    st.particles = particles;
+    st.pairs = nlist_.pairs();
+    st.x_ref = nlist_.x_ref();
+    st.z_ref = nlist_.z_ref();
+    st.wall_s = wall_s_;
+    st.wall_on = wall_on_;
+    st.time = time_;
+    st.steps = steps_;
+    st.lost = lost_;
+    st.bonds_formed = bonds_.formed();
+    st.bonds = bonds_.bonds();
+    st.bonds_formed_count = bonds_.formed_count();
+    st.tension_breaks = bonds_.tension_breaks();
+    st.shear_breaks = bonds_.shear_breaks();
+    st.bonds_breakable = bonds_breakable;
+    return st;
+}
+
+void World::restore(WorldState st) {
+    particles = std::move(st.particles);
+    nlist_.restore(std::move(st.pairs), std::move(st.x_ref), std::move(st.z_ref));
+    wall_s_ = std::move(st.wall_s);
+    wall_on_ = st.wall_on;
+    time_ = st.time;
+    steps_ = st.steps;
+    lost_ = st.lost;
+    if (st.bonds_formed)
+        bonds_.restore(std::move(st.bonds), def_.bond_law, st.bonds_formed_count, st.tension_breaks,
+                       st.shear_breaks);
+    bonds_breakable = st.bonds_breakable;
+    initialised_ = true;
+}
+
+std::optional<Blowup> World::find_blowup(double max_step_fraction) const {
+    const auto &p = particles;
+    const double dt = def_.dt;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (!std::isfinite(p.x[i]) || !std::isfinite(p.z[i]))
+            return Blowup{i, "a non-finite position"};
+        if (!std::isfinite(p.vx[i]) || !std::isfinite(p.vz[i]) || !std::isfinite(p.omega[i]))
+            return Blowup{i, "a non-finite velocity"};
+        const double step = std::sqrt(p.vx[i] * p.vx[i] + p.vz[i] * p.vz[i]) * dt;
+        if (step > max_step_fraction * p.r[i])
+            return Blowup{i, "a step longer than half its radius"};
+    }
+    return std::nullopt;
+}
+
 double World::kinetic_energy() const {
     const auto &p = particles;
     double e = 0.0;

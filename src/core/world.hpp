@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -69,6 +70,29 @@ struct StageProfile {
     std::array<double, count> seconds{};
 };
 
+// Everything that determines how a world continues: a checkpoint holds one, and a world
+// restored from it steps on bit for bit as the original would have.
+struct WorldState {
+    ParticleStore particles;
+    std::vector<PairContact> pairs;
+    std::vector<double> x_ref, z_ref;
+    std::array<std::vector<double>, wall_count> wall_s;
+    std::array<bool, wall_count> wall_on{};
+    double time = 0.0;
+    std::uint64_t steps = 0;
+    std::size_t lost = 0;
+    bool bonds_formed = false;
+    std::vector<Bond> bonds;
+    std::size_t bonds_formed_count = 0, tension_breaks = 0, shear_breaks = 0;
+    bool bonds_breakable = true;
+};
+
+// Why a world's state cannot go on.
+struct Blowup {
+    std::size_t disk; // storage index
+    const char *what; // what was seen
+};
+
 class World {
 public:
     explicit World(WorldDef def);
@@ -100,6 +124,14 @@ public:
     std::size_t lost_count() const { return lost_; }
 
     const NeighbourList &neighbours() const { return nlist_; }
+
+    WorldState state() const;
+    // Restores a state taken from a world built with the same definition.
+    void restore(WorldState st);
+
+    // A state that cannot be trusted: a non-finite position or velocity, or a disk that
+    // moved more than `max_step_fraction` of its radius in the last step.
+    std::optional<Blowup> find_blowup(double max_step_fraction = 0.5) const;
     const BondNetwork &bonds() const { return bonds_; }
     BondNetwork &bonds() { return bonds_; }
     // Bonds break only while this is true.

@@ -90,6 +90,99 @@ PY
     cat "$src/tests/cli/data/tiny.toml" "$work/far_probe.toml" >"$work/far.toml"
     expect_refused "probe[1]" run "$work/far.toml"
     ;;
+resume)
+    # A run stopped and resumed gives bit for bit the results of a run never stopped: with
+    # contacts, bonds breaking and shaking.
+    eq="$src/examples/cliff_earthquake.toml"
+    short=(--set run.duration=0.6 --set output.every=0.2 --set output.checkpoint_every=0.25)
+    "$mdem" run "$eq" -o "$work/full" -q "${short[@]}" || fail "full run"
+    "$mdem" run "$eq" -o "$work/part" -q "${short[@]}" --stop-at 0.33 2>"$work/stop.txt"
+    rc=$?
+    [ $rc -eq 4 ] || fail "--stop-at exit code $rc"
+    grep -q -- "--resume" "$work/stop.txt" || fail "no resume hint: $(cat "$work/stop.txt")"
+    [ ! -e "$work/part/summary.json" ] || fail "an interrupted run wrote summary.json"
+    [ -s "$work/part/timeseries.csv" ] || fail "an interrupted run lost its time series"
+    "$mdem" run --resume "$work/part" -q || fail "resume"
+    same_run() {
+        for f in final.csv timeseries.csv cracks.csv probes.csv particles.pvd bonds.pvd \
+                 cracks.pvd; do
+            cmp -s "$1/$f" "$2/$f" || fail "$f differs after resuming ($1 vs $2)"
+        done
+        for f in "$1"/snapshots/*.vtp; do
+            cmp -s "$f" "$2/snapshots/$(basename "$f")" || fail "$(basename "$f") differs"
+        done
+    }
+    same_run "$work/full" "$work/part"
+    # A real SIGTERM in the middle of a run: checkpoint, outputs, exit 128 + 15; resumable.
+    "$mdem" run "$eq" -o "$work/sig" -q "${short[@]}" --set run.duration=3 &
+    pid=$!
+    for _ in $(seq 100); do [ -e "$work/sig/snapshots/particles_000001.vtp" ] && break; sleep 0.05; done
+    kill -TERM $pid
+    wait $pid
+    rc=$?
+    [ $rc -eq 143 ] || fail "SIGTERM exit code $rc"
+    [ -s "$work/sig/checkpoint.bin" ] || fail "no checkpoint after SIGTERM"
+    "$mdem" run --resume "$work/sig" -q || fail "resume after SIGTERM"
+    "$mdem" run "$eq" -o "$work/sigfull" -q "${short[@]}" --set run.duration=3 || fail "run"
+    same_run "$work/sigfull" "$work/sig"
+    # A completed run is not resumed again; a corrupted, truncated or foreign checkpoint is
+    # refused with exit code 2.
+    out=$("$mdem" run --resume "$work/full" 2>&1); rc=$?
+    [ $rc -eq 2 ] && grep -q "already complete" <<<"$out" || fail "resumed a complete run: $out"
+    "$mdem" run "$eq" -o "$work/c" -q "${short[@]}" --stop-at 0.1 2>/dev/null
+    cp "$work/c/checkpoint.bin" "$work/good.bin"
+    $py - "$work/c/checkpoint.bin" <<'PY'
+import sys
+p = sys.argv[1]; b = bytearray(open(p, "rb").read()); b[len(b) // 2] ^= 0xFF
+open(p, "wb").write(b)
+PY
+    out=$("$mdem" run --resume "$work/c" 2>&1); rc=$?
+    [ $rc -eq 2 ] && grep -q "checksum" <<<"$out" || fail "corrupted checkpoint: $rc $out"
+    head -c 1000 "$work/good.bin" >"$work/c/checkpoint.bin"
+    out=$("$mdem" run --resume "$work/c" 2>&1); rc=$?
+    [ $rc -eq 2 ] && grep -q "truncated" <<<"$out" || fail "truncated checkpoint: $rc $out"
+    $py - "$work/good.bin" "$work/c/checkpoint.bin" <<'PY'
+import struct, sys
+b = open(sys.argv[1], "rb").read()
+payload = b[20:-8]
+n = struct.unpack("<Q", payload[:8])[0]
+payload = struct.pack("<Q", 5) + b"0.0.0" + payload[8 + n:]
+h = 1469598103934665603
+for c in payload:
+    h = ((h ^ c) * 1099511628211) % 2**64
+open(sys.argv[2], "wb").write(b[:12] + struct.pack("<Q", len(payload)) + payload +
+                              struct.pack("<Q", h))
+PY
+    out=$("$mdem" run --resume "$work/c" 2>&1); rc=$?
+    [ $rc -eq 2 ] && grep -q "written by mdem 0.0.0" <<<"$out" || fail "foreign version: $rc $out"
+    ;;
+io_failures)
+    t="$src/tests/cli/data/tiny.toml"
+    no_temp_files() { ! find "$1" -name '.*.tmp.*' | grep -q .; }
+    # A file-size limit: the write fails, the message names the file, exit 1, no partial file.
+    out=$(ulimit -f 4; "$mdem" run "$t" -o "$work/fsz" -q 2>&1); rc=$?
+    [ $rc -eq 1 ] && grep -q "particles_000000.vtp" <<<"$out" || fail "file size limit: $rc $out"
+    no_temp_files "$work/fsz" || fail "temporary files left behind"
+    [ ! -e "$work/fsz/summary.json" ] || fail "summary.json written after a failure"
+    if unshare -m true 2>/dev/null; then
+        # A read-only file system and a full one (a small tmpfs in a private mount namespace).
+        mkdir -p "$work/ro" "$work/full_fs"
+        out=$(unshare -m sh -c "mount -t tmpfs -o ro tmpfs '$work/ro' && \
+              '$mdem' run '$t' -o '$work/ro/run' -q" 2>&1); rc=$?
+        [ $rc -eq 1 ] && grep -q "Read-only" <<<"$out" && grep -q "$work/ro/run" <<<"$out" \
+            || fail "read-only file system: $rc $out"
+        out=$(unshare -m sh -c "mount -t tmpfs -o size=24k tmpfs '$work/full_fs' && \
+              '$mdem' run '$t' -o '$work/full_fs/run' -q; rc=\$?; \
+              find '$work/full_fs' -name '.*.tmp.*' -printf 'LEFTOVER %p\\n'; \
+              ls '$work/full_fs/run'; exit \$rc" 2>&1)
+        rc=$?
+        [ $rc -eq 1 ] && grep -q "No space left" <<<"$out" || fail "full file system: $rc $out"
+        ! grep -q "LEFTOVER" <<<"$out" || fail "temporary files left on the full file system: $out"
+        ! grep -q "summary.json" <<<"$out" || fail "summary.json on a full file system: $out"
+    else
+        echo "note: unshare -m is not permitted here; read-only and full file systems not tried"
+    fi
+    ;;
 packing_roundtrip)
     # A packing saved then loaded reproduces the run that packed it inline, bit for bit.
     "$mdem" pack "$src/tests/cli/data/tiny.toml" -o "$work/pack.csv" -q || fail "pack"
