@@ -8,6 +8,7 @@
 #include "io/checkpoint.hpp"
 #include "mdem/version.hpp"
 #include "scenario/builder.hpp"
+#include "scenario/resources.hpp"
 #include "scenario/scenario_loader.hpp"
 
 #include <nlohmann/json.hpp>
@@ -17,6 +18,7 @@
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -132,6 +134,41 @@ private:
 };
 
 // A run ready to step: new (packed, built, stabilised) or resumed from its checkpoint.
+// Available memory (MemAvailable of /proc/meminfo), bytes; 0 when unknown.
+double available_memory() {
+    std::ifstream in("/proc/meminfo");
+    std::string key;
+    double kb = 0.0;
+    std::string unit;
+    while (in >> key >> kb >> unit)
+        if (key == "MemAvailable:")
+            return kb * 1024.0;
+    return 0.0;
+}
+
+// Refuses a scenario whose estimated memory or output does not fit this machine.
+void check_resources(const Scenario &s, const fs::path &dir) {
+    const ResourceEstimate e = estimate_resources(s);
+    const auto gb = [](double b) { return fixed(b / 1e9, 2) + " GB"; };
+    const double mem = available_memory();
+    if (mem > 0.0 && e.memory_bytes > 0.9 * mem)
+        throw ScenarioError(s.path + ": packing: about " + fixed(e.disks, 0) +
+                            " disks would need about " + gb(e.memory_bytes) +
+                            " of memory; this machine has " + gb(mem) + " available");
+    fs::path probe = fs::absolute(dir);
+    while (!probe.empty() && !fs::exists(probe))
+        probe = probe.parent_path();
+    std::error_code ec;
+    const auto space = fs::space(probe, ec);
+    if (!ec && e.output_bytes > static_cast<double>(space.available))
+        throw ScenarioError(s.path + ": output: the run would write about " + gb(e.output_bytes) +
+                            " (" + fixed(e.disks, 0) + " disks, output.every " +
+                            fixed(s.output.every, 3) + " s over " + fixed(s.run.duration, 2) +
+                            " s); " + probe.string() + " has " +
+                            gb(static_cast<double>(space.available)) +
+                            " free: write fewer snapshots (a larger output.every) or elsewhere");
+}
+
 struct Prepared {
     Scenario scenario;
     fs::path dir;
@@ -150,6 +187,7 @@ int prepare_new(const RunOptions &opt, Progress &progress, Prepared &p) {
                                         : fs::path("runs") / s.name;
         if (fs::exists(p.dir) && !fs::is_empty(p.dir) && !opt.overwrite)
             prepare_run_dir(p.dir, false); // fail early, before any packing work
+        check_resources(s, p.dir);
     } catch (const std::exception &e) {
         return report_error(e);
     }

@@ -346,10 +346,10 @@ BuiltWorld build_world(const Scenario &s, const Assembly &uncut, bool force,
     w.initialise();
     out.limit = stability_limit(w);
     const double limit = out.limit.dt;
-    const std::string detail = "the stability limit is " + fmt(limit) + " s (disk " +
-                               std::to_string(out.limit.disk) + ", radius " +
+    const std::string detail = "the stability limit, " + fmt(limit) + " s (disk " +
+                               std::to_string(w.particles.id[out.limit.disk]) + ", radius " +
                                fmt(w.particles.r[out.limit.disk]) + " m, " +
-                               std::to_string(out.limit.springs) + " contacts)";
+                               std::to_string(out.limit.springs) + " springs)";
     if (s.run.dt > limit && !force)
         throw BuildError(where(s) + ": run.dt: " + fmt(s.run.dt) + " s is above " + detail +
                          "; use a smaller run.dt, or --force to run anyway");

@@ -209,6 +209,12 @@ bad_input)
     expect_refused "stability limit" run "$t" --set run.dt=0.002
     expect_refused "--set" run "$t" --set contact.friction_deg=abc
     expect_refused "cannot read" run "$work/missing.toml"
+    # Too big for the machine: refused up front with an estimate.
+    expect_refused "of memory; this machine has" run "$t" --set packing.count=0 \
+        --set packing.width=3000 --set packing.height=1000
+    expect_refused "the run would write about" run "$t" --set packing.count=0 \
+        --set packing.width=300 --set packing.height=100 --set output.every=0.0002 \
+        --set run.duration=100
     printf '[run\n' >"$work/syntax.toml"
     expect_refused "syntax.toml:1" run "$work/syntax.toml"
     # A lattice above its limit is refused; --force runs it anyway, with a warning.
@@ -216,6 +222,15 @@ bad_input)
     out=$("$mdem" run "$t" -o "$work/forced" -q --force --set packing.method=square \
         --set run.dt=0.001 --set run.duration=0.01 2>&1) || fail "--force did not run: $out"
     grep -q "warning" <<<"$out" || fail "--force gave no warning: $out"
+    # Far past the limit, the state blows up: caught, reported with step, time, disk and the
+    # likely cause, exit code 3, the state kept for inspection.
+    out=$("$mdem" run "$t" -o "$work/blowup" -q --force --set packing.method=square \
+        --set run.dt=0.003 --set run.duration=2 2>&1); rc=$?
+    [ $rc -eq 3 ] || fail "blow-up exit code $rc: $out"
+    for word in "blew up at step" "t = " "disk" "stability limit" "blowup.vtp"; do
+        grep -qF "$word" <<<"$out" || fail "blow-up message lacks '$word': $out"
+    done
+    $py "$src/tests/cli/check_vtk.py" "$work/blowup" >/dev/null || fail "blow-up state unreadable"
     ;;
 params)
     # The section-3 derivation: rho 2000, Vp 30 gives k_cn = pi 2000 900 / 4 = 1.41372e6 N/m.
