@@ -1,6 +1,7 @@
 // The mdem command line: parses options with CLI11 and hands them to the commands.
 #include "mdem/version.hpp"
 #include "params_command.hpp"
+#include "render_command.hpp"
 #include "run_driver.hpp"
 
 #include <CLI/CLI.hpp>
@@ -22,13 +23,23 @@ int main(int argc, char **argv) {
 
     mdem::app::RunOptions run;
     auto *run_cmd = cli.add_subcommand("run", "Run a scenario and write its results directory");
-    run_cmd->add_option("scenario", run.scenario, "Scenario file (TOML)")->required();
+    auto *scenario_opt = run_cmd->add_option("scenario", run.scenario, "Scenario file (TOML)");
+    run_cmd
+        ->add_option("--resume", run.resume,
+                     "Continue an interrupted run from the checkpoint in its directory")
+        ->excludes(scenario_opt);
+    run_cmd
+        ->add_option("--stop-at", run.stop_at,
+                     "Stop at this simulated time (s) as if interrupted, leaving a checkpoint")
+        ->group("");
     run_cmd->add_option("-o,--out", run.out_dir,
                         "Results directory (default: output.dir, else runs/<scenario name>)");
     run_cmd->add_option("--set", run.sets,
                         "Override a scenario key, e.g. --set contact.friction_deg=20 "
                         "(repeatable)");
-    run_cmd->add_flag("--force", run.force, "Run even if run.dt is above the stability limit");
+    run_cmd->add_flag("--force", run.force,
+                      "Run even if run.dt is above the stability limit, or the estimated "
+                      "memory or output does not fit");
     run_cmd->add_flag("--overwrite", run.overwrite, "Replace an existing results directory");
     run_cmd->add_flag("--profile", run.profile, "Print the time spent in each stage of a step");
     run_cmd->add_flag("-q,--quiet", run.quiet, "Print nothing but warnings and errors");
@@ -47,6 +58,8 @@ int main(int argc, char **argv) {
 
     int params_exit = 0; // set by the params subcommand's callback during parse
     auto *params_cmd = mdem::app::add_params_command(cli, params_exit);
+    int render_exit = 0; // set by the render subcommand's callback during parse
+    auto *render_cmd = mdem::app::add_render_command(cli, render_exit);
 
     try {
         cli.parse(argc, argv);
@@ -56,7 +69,14 @@ int main(int argc, char **argv) {
     }
     if (params_cmd->parsed())
         return params_exit;
-    if (run_cmd->parsed())
+    if (render_cmd->parsed())
+        return render_exit;
+    if (run_cmd->parsed()) {
+        if (run.scenario.empty() && run.resume.empty()) {
+            std::cerr << "mdem: error: run: give a scenario file, or --resume RUN_DIR\n";
+            return 2;
+        }
         return mdem::app::run_command(run);
+    }
     return mdem::app::pack_command(pack);
 }

@@ -146,7 +146,8 @@ double available_memory() {
     return 0.0;
 }
 
-// Refuses a scenario whose estimated memory or output does not fit this machine.
+// Refuses a scenario whose estimated memory or output does not fit this machine (with
+// --force, the caller turns the refusal into a warning).
 void check_resources(const Scenario &s, const fs::path &dir) {
     const ResourceEstimate e = estimate_resources(s);
     const auto gb = [](double b) { return fixed(b / 1e9, 2) + " GB"; };
@@ -187,7 +188,15 @@ int prepare_new(const RunOptions &opt, Progress &progress, Prepared &p) {
                                         : fs::path("runs") / s.name;
         if (fs::exists(p.dir) && !fs::is_empty(p.dir) && !opt.overwrite)
             prepare_run_dir(p.dir, false); // fail early, before any packing work
-        check_resources(s, p.dir);
+        if (opt.force) {
+            try {
+                check_resources(s, p.dir);
+            } catch (const ScenarioError &e) {
+                std::cerr << "mdem: warning: " << e.what() << " (forced)\n";
+            }
+        } else {
+            check_resources(s, p.dir);
+        }
     } catch (const std::exception &e) {
         return report_error(e);
     }

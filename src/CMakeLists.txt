@@ -13,6 +13,14 @@ file(GLOB MDEM_IO_SOURCES CONFIGURE_DEPENDS io/*.cpp)
 add_library(mdem_io STATIC ${MDEM_IO_SOURCES})
 target_link_libraries(mdem_io PUBLIC mdem_core PRIVATE mdem_warnings)
 
+# Pictures and animations of runs (cairo; ffmpeg at run time for videos).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+file(GLOB MDEM_RENDER_SOURCES CONFIGURE_DEPENDS render/*.cpp)
+add_library(mdem_render STATIC ${MDEM_RENDER_SOURCES})
+target_link_libraries(mdem_render PUBLIC mdem_io mdem_analysis mdem_core PkgConfig::CAIRO
+                      PRIVATE mdem_warnings)
+
 file(GLOB MDEM_SCENARIO_SOURCES CONFIGURE_DEPENDS scenario/*.cpp)
 add_library(mdem_scenario STATIC ${MDEM_SCENARIO_SOURCES})
 target_link_libraries(mdem_scenario PUBLIC mdem_core mdem_io tomlplusplus::tomlplusplus

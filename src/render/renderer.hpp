@@ -20,6 +20,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace mdem {
 
@@ -67,7 +68,19 @@ struct RenderOptions {
     double speed_max = 0.0; // m/s, top of the colour bar; 0: the frame's largest, rounded up
     double threshold = 0.0; // m, displacement view; 0: half the frame's mean radius
     int time_decimals = 2;  // of the time label "t = 0.40 s"
+    // Crack map: draw each crack where its pair broke (cracks.csv's x, z, nx, nz) instead
+    // of between the pair's current places (the default: cracks move with the soil).
+    bool cracks_at_break = false;
 };
+
+// The default displacement threshold: half the mean radius, to two significant digits
+// (0.0495 m gives 0.05 m).
+double default_threshold(double mean_radius);
+
+// The cracks of a frame where the crack map draws them: by default at the current midpoint
+// of the pair, with (nx, nz) the current unit vector from I to J; a crack whose pair is not
+// in the frame, and every crack when at_break, stays where it broke.
+std::vector<CrackEvent> crack_marks(const RenderFrame &frame, bool at_break = false);
 
 // Options shared by all frames of a run: the run's extent, the colour bar from 0 to the
 // largest speed of any frame rounded up to a tick, the threshold given (0: half the mean
@@ -120,8 +133,9 @@ struct PictureGeometry {
 PictureGeometry picture_geometry(const RenderFrame &frame, const RenderScene &scene,
                                  const RenderOptions &options);
 
-// The text of the time label of a frame, e.g. "t = 0.40 s", and the time as used in file
-// names ("0.40").
+// The time with fixed decimals as used in file names ("0.40"), and the time label of a
+// picture ("t = 0.40 s").
+std::string fixed_time(double t, int decimals);
 std::string time_text(double t, int decimals);
 
 } // namespace mdem

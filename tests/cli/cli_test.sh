@@ -172,7 +172,7 @@ io_failures)
         [ $rc -eq 1 ] && grep -q "Read-only" <<<"$out" && grep -q "$work/ro/run" <<<"$out" \
             || fail "read-only file system: $rc $out"
         out=$(unshare -m sh -c "mount -t tmpfs -o size=24k tmpfs '$work/full_fs' && \
-              '$mdem' run '$t' -o '$work/full_fs/run' -q; rc=\$?; \
+              '$mdem' run '$t' -o '$work/full_fs/run' -q --force; rc=\$?; \
               find '$work/full_fs' -name '.*.tmp.*' -printf 'LEFTOVER %p\\n'; \
               ls '$work/full_fs/run'; exit \$rc" 2>&1)
         rc=$?
@@ -266,6 +266,77 @@ params)
     out=$("$mdem" params --table1 2>&1) || fail "params --table1: $out"
     grep -q "Vs = 25.23 m/s" <<<"$out" || fail "--table1 lacks Vs of k_cs: $out"
     grep -q "Vp = 27.64 m/s" <<<"$out" || fail "--table1 lacks Vp of k_cn: $out"
+    ;;
+render)
+    # `mdem render` on a bonded run: every view at the frames nearest to the times asked, the
+    # charts, valid PNGs of the size asked; every frame by default; MP4s with --animate.
+    printf '[bonds]\nenabled = true\n' >"$work/bonds_extra.toml"
+    cat "$src/tests/cli/data/tiny.toml" "$work/bonds_extra.toml" >"$work/bonded.toml"
+    "$mdem" run "$work/bonded.toml" -o "$work/b" -q || fail "bonded run failed"
+    "$mdem" render "$work/b" --times 0.05,0.2 --plots --width 800 -o "$work/fig" -q \
+        || fail "render failed"
+    for v in speed displacement bonds cracks; do
+        for t in 0.05 0.20; do
+            [ -s "$work/fig/${v}_t$t.png" ] || fail "missing ${v}_t$t.png"
+        done
+    done
+    for p in kinetic_energy runout bonds_intact cracks blocks; do
+        [ -s "$work/fig/plot_$p.png" ] || fail "missing plot_$p.png"
+    done
+    [ "$(ls "$work/fig" | wc -l)" -eq 13 ] || fail "expected 13 files: $(ls "$work/fig")"
+    $py - "$work/fig" <<'PY' || fail "PNG check"
+import os, struct, sys
+d = sys.argv[1]
+for f in sorted(os.listdir(d)):
+    b = open(os.path.join(d, f), "rb").read(32)
+    assert b[:8] == b"\x89PNG\r\n\x1a\n" and b[12:16] == b"IHDR", f
+    w, h = struct.unpack(">II", b[16:24])
+    if f.startswith("plot_"):
+        assert (w, h) == (600, 360), (f, w, h)
+    else:
+        assert w == 800 and h % 2 == 0 and 200 < h < 2000, (f, w, h)
+print("pictures ok")
+PY
+    # Every frame by default, into RUN_DIR/figures (5 frames: 0 to 0.2 s every 0.05 s).
+    "$mdem" render "$work/b" --views speed -q || fail "render of every frame"
+    [ "$(ls "$work/b/figures" | grep -c '^speed_t.*\.png$')" -eq 5 ] \
+        || fail "expected 5 speed pictures: $(ls "$work/b/figures")"
+    # Bad input: one line, exit code 2, nothing written.
+    expect_refused "no such run directory" render "$work/none"
+    expect_refused "unknown view 'velocity'" render "$work/b" --views speed,velocity
+    expect_refused "outside the run" render "$work/b" --times 0.1,9
+    expect_refused "--times" render "$work/b" --times abc
+    expect_refused "--width" render "$work/b" --width 10
+    "$mdem" run "$src/tests/cli/data/tiny.toml" -o "$work/plain" -q || fail "plain run"
+    expect_refused "no bonds" render "$work/plain" --views bonds
+    out=$("$mdem" render "$work/plain" --times 0.2 -o "$work/plainfig" 2>&1) \
+        || fail "render of a run without bonds: $out"
+    grep -q "no bonds pictures" <<<"$out" || fail "no note about the bond views: $out"
+    [ -s "$work/plainfig/speed_t0.20.png" ] && [ ! -e "$work/plainfig/bonds_t0.20.png" ] \
+        || fail "views of a run without bonds: $(ls "$work/plainfig")"
+    # --animate: without ffmpeg on PATH a clear error; with it, MP4s.
+    out=$(PATH="$work/no_such_dir" "$mdem" render "$work/b" --animate -o "$work/noff" 2>&1); rc=$?
+    [ $rc -eq 1 ] && grep -qF "ffmpeg not found: install it (apt-get install ffmpeg)" <<<"$out" \
+        || fail "missing ffmpeg not reported (rc $rc): $out"
+    [ ! -e "$work/noff" ] || fail "output written although ffmpeg is missing"
+    if command -v ffmpeg >/dev/null 2>&1; then
+        "$mdem" render "$work/b" --views speed,cracks --animate --times 0.2 --width 640 \
+            -o "$work/anim" -q \
+            || fail "render --animate"
+        for v in speed cracks; do
+            [ -s "$work/anim/$v.mp4" ] || fail "no $v.mp4"
+            head -c 8 "$work/anim/$v.mp4" | tail -c 4 | grep -q ftyp || fail "$v.mp4 is no MP4"
+        done
+        [ -z "$(ls -A "$work/anim" | grep '^\.')" ] \
+            || fail "temporary files left: $(ls -A "$work/anim")"
+        if command -v ffprobe >/dev/null 2>&1; then
+            info=$(ffprobe -v error -select_streams v:0 \
+                -show_entries stream=codec_name,width,pix_fmt -of csv=p=0 "$work/anim/speed.mp4")
+            [ "$info" = "h264,640,yuv420p" ] || fail "speed.mp4 stream: $info"
+        fi
+    else
+        echo "note: ffmpeg is not installed: the --animate videos were not tested"
+    fi
     ;;
 *)
     fail "unknown case $case_name"

@@ -1,0 +1,315 @@
+#include "render/plots.hpp"
+
+#include "io/atomic_file.hpp"
+#include "io/vtp_reader.hpp"
+#include "render/canvas.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace fs = std::filesystem;
+
+namespace mdem {
+
+using render_detail::Canvas;
+using render_detail::HAlign;
+using render_detail::VAlign;
+
+const std::vector<double> *TimeSeries::column(std::string_view name) const {
+    for (std::size_t k = 0; k < names.size(); ++k)
+        if (names[k] == name)
+            return &columns[k];
+    return nullptr;
+}
+
+TimeSeries read_timeseries_csv(const fs::path &path) {
+    const std::string text = read_file_text(path);
+    TimeSeries ts;
+    std::size_t pos = 0, line_no = 0;
+    bool header = true;
+    while (pos < text.size()) {
+        std::size_t end = text.find('\n', pos);
+        if (end == std::string::npos)
+            end = text.size();
+        std::string_view line(text.data() + pos, end - pos);
+        pos = end + 1;
+        ++line_no;
+        if (!line.empty() && line.back() == '\r')
+            line.remove_suffix(1);
+        if (line.empty())
+            continue;
+        std::vector<std::string_view> fields;
+        for (std::size_t start = 0;;) {
+            const std::size_t comma = line.find(',', start);
+            fields.push_back(line.substr(
+                start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
+            if (comma == std::string_view::npos)
+                break;
+            start = comma + 1;
+        }
+        if (header) {
+            for (const auto f : fields)
+                ts.names.emplace_back(f);
+            ts.columns.resize(ts.names.size());
+            header = false;
+            continue;
+        }
+        if (fields.size() != ts.names.size())
+            throw IoError(path.string() + ": line " + std::to_string(line_no) + ": " +
+                          std::to_string(fields.size()) + " fields, the header has " +
+                          std::to_string(ts.names.size()));
+        for (std::size_t k = 0; k < fields.size(); ++k) {
+            double v = 0.0;
+            const auto f = fields[k];
+            const auto res = std::from_chars(f.data(), f.data() + f.size(), v);
+            if (res.ec != std::errc() || res.ptr != f.data() + f.size())
+                throw IoError(path.string() + ": line " + std::to_string(line_no) +
+                              ": bad number '" + std::string(f) + "' in column " + ts.names[k]);
+            ts.columns[k].push_back(v);
+        }
+    }
+    if (header)
+        throw IoError(path.string() + ": empty file (no header)");
+    return ts;
+}
+
+namespace {
+
+constexpr Rgb ink = {0.13, 0.13, 0.13};
+constexpr Rgb grid = {0.90, 0.90, 0.90};
+constexpr Rgb axis = {0.40, 0.40, 0.40};
+
+struct Range {
+    double lo, hi;
+};
+
+Range x_range(const LinePlot &p) {
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (const PlotSeries &s : p.series)
+        for (const double v : s.x)
+            if (std::isfinite(v)) {
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+            }
+    if (!(hi > lo))
+        return {std::isfinite(lo) ? lo : 0.0, std::isfinite(lo) ? lo + 1.0 : 1.0};
+    return {lo, hi};
+}
+
+Range y_range(const LinePlot &p) {
+    double lo = 0.0, hi = 0.0;
+    for (const PlotSeries &s : p.series)
+        for (const double v : s.y)
+            if (std::isfinite(v)) {
+                lo = std::min(lo, v);
+                hi = std::max(hi, v);
+            }
+    if (!(hi > lo))
+        hi = lo + 1.0;
+    const double step = nice_step(hi - lo, 6);
+    return {std::floor(lo / step) * step, std::ceil(hi / step * (1 - 1e-12)) * step};
+}
+
+std::string value_label(double v, double step) {
+    if (std::abs(step) >= 1e5 || (std::abs(v) >= 1e6)) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.3g", v);
+        return buf;
+    }
+    return render_detail::tick_label(v, step);
+}
+
+} // namespace
+
+std::string line_plot_png(const LinePlot &p) {
+    if (p.width < 200 || p.height < 150 || p.width > 16000 || p.height > 16000)
+        throw RenderError("plot size " + std::to_string(p.width) + " x " +
+                          std::to_string(p.height) + " px is out of range");
+    Canvas c(p.width, p.height);
+    cairo_t *cr = c.cr();
+    const double u = p.width / 1000.0;
+    const double f_title = 22 * u, f_label = 17 * u, f_tick = 15 * u;
+    const Range xr = x_range(p), yr = y_range(p);
+    const double xs = nice_step(xr.hi - xr.lo, 8), ys = nice_step(yr.hi - yr.lo, 6);
+
+    double tick_w = 0.0;
+    for (double v = yr.lo; v <= yr.hi + 1e-9 * ys; v += ys)
+        tick_w = std::max(tick_w, c.text_width(value_label(v, ys), f_tick));
+    const double left = 30 * u + f_label + tick_w + 14 * u;
+    const double right = p.width - 30 * u;
+    const double top = 62 * u;
+    const double bottom = p.height - 62 * u;
+    auto X = [&](double v) { return left + (v - xr.lo) / (xr.hi - xr.lo) * (right - left); };
+    // 3 % of air above and below the data, so that a line on zero or on the top tick shows
+    const double ypad = 0.03 * (bottom - top);
+    auto Y = [&](double v) {
+        return bottom - ypad - (v - yr.lo) / (yr.hi - yr.lo) * (bottom - top - 2 * ypad);
+    };
+
+    c.colour(ink);
+    c.text(left, 36 * u, p.title, f_title, HAlign::left, VAlign::baseline, true);
+
+    // grid and ticks
+    c.line_width(std::max(1.0, u));
+    for (double v = std::ceil(xr.lo / xs) * xs; v <= xr.hi + 1e-9 * xs; v += xs) {
+        c.colour(grid);
+        c.line(X(v), top, X(v), bottom);
+        c.colour(axis);
+        c.line(X(v), bottom, X(v), bottom + 6 * u);
+        c.colour(ink);
+        c.text(X(v), bottom + 9 * u, value_label(v, xs), f_tick, HAlign::centre, VAlign::top);
+    }
+    for (double v = yr.lo; v <= yr.hi + 1e-9 * ys; v += ys) {
+        c.colour(grid);
+        c.line(left, Y(v), right, Y(v));
+        c.colour(axis);
+        c.line(left - 6 * u, Y(v), left, Y(v));
+        c.colour(ink);
+        c.text(left - 9 * u, Y(v), value_label(v, ys), f_tick, HAlign::right, VAlign::middle);
+    }
+    c.colour(axis);
+    cairo_rectangle(cr, left, top, right - left, bottom - top);
+    cairo_stroke(cr);
+    c.colour(ink);
+    c.text(0.5 * (left + right), p.height - 14 * u, p.x_label, f_label, HAlign::centre,
+           VAlign::baseline);
+    cairo_save(cr);
+    cairo_translate(cr, 14 * u + 0.8 * f_label, 0.5 * (top + bottom));
+    cairo_rotate(cr, -0.5 * std::numbers::pi);
+    c.text(0.0, 0.0, p.y_label, f_label, HAlign::centre, VAlign::baseline);
+    cairo_restore(cr);
+
+    // the series
+    cairo_save(cr);
+    cairo_rectangle(cr, left, top, right - left, bottom - top);
+    cairo_clip(cr);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    for (const PlotSeries &s : p.series) {
+        bool pen = false;
+        for (std::size_t k = 0; k < std::min(s.x.size(), s.y.size()); ++k) {
+            if (!std::isfinite(s.x[k]) || !std::isfinite(s.y[k])) {
+                pen = false;
+                continue;
+            }
+            if (pen)
+                cairo_line_to(cr, X(s.x[k]), Y(s.y[k]));
+            else
+                cairo_move_to(cr, X(s.x[k]), Y(s.y[k]));
+            pen = true;
+        }
+        c.colour(s.colour);
+        c.line_width(std::max(1.0, s.line_width * u));
+        if (s.dashed) {
+            const double dash[] = {10 * u, 6 * u};
+            cairo_set_dash(cr, dash, 2, 0.0);
+        }
+        cairo_stroke(cr);
+        cairo_set_dash(cr, nullptr, 0, 0.0);
+    }
+    cairo_restore(cr);
+
+    // legend, top right inside the axes
+    double lw = 0.0;
+    for (const PlotSeries &s : p.series)
+        lw = std::max(lw, c.text_width(s.label, f_label));
+    const double row = 1.5 * f_label, sym = 34 * u, pad = 10 * u;
+    const double bw = pad + sym + 8 * u + lw + pad;
+    const double bh = pad + row * static_cast<double>(p.series.size()) + pad - 0.4 * f_label;
+    // the corner where the legend covers the fewest data points
+    double bx = right - bw - 10 * u, by = top + 10 * u;
+    std::size_t least = std::numeric_limits<std::size_t>::max();
+    for (const auto &[cx, cy] :
+         {std::pair{right - bw - 10 * u, top + 10 * u}, std::pair{left + 10 * u, top + 10 * u},
+          std::pair{right - bw - 10 * u, bottom - bh - 10 * u},
+          std::pair{left + 10 * u, bottom - bh - 10 * u}}) {
+        std::size_t covered = 0;
+        for (const PlotSeries &s : p.series)
+            for (std::size_t k = 0; k < std::min(s.x.size(), s.y.size()); ++k) {
+                const double qx = X(s.x[k]), qy = Y(s.y[k]);
+                if (qx >= cx - 5 * u && qx <= cx + bw + 5 * u && qy >= cy - 5 * u &&
+                    qy <= cy + bh + 5 * u)
+                    ++covered;
+            }
+        if (covered < least) {
+            least = covered;
+            bx = cx;
+            by = cy;
+        }
+    }
+    if (!p.series.empty()) {
+        cairo_rectangle(cr, bx, by, bw, bh);
+        c.colour({1, 1, 1}, 0.9);
+        cairo_fill_preserve(cr);
+        c.colour(axis);
+        c.line_width(std::max(1.0, u));
+        cairo_stroke(cr);
+    }
+    for (std::size_t k = 0; k < p.series.size(); ++k) {
+        const PlotSeries &s = p.series[k];
+        const double y = by + pad + 0.5 * f_label + row * static_cast<double>(k);
+        c.colour(s.colour);
+        c.line_width(std::max(1.0, s.line_width * u));
+        if (s.dashed) {
+            const double dash[] = {10 * u, 6 * u};
+            cairo_set_dash(cr, dash, 2, 0.0);
+        }
+        c.line(bx + pad, y, bx + pad + sym, y);
+        cairo_set_dash(cr, nullptr, 0, 0.0);
+        c.colour(ink);
+        c.text(bx + pad + sym + 8 * u, y, s.label, f_label, HAlign::left, VAlign::middle);
+    }
+    return c.png();
+}
+
+void write_line_plot(const LinePlot &plot, const fs::path &out) {
+    write_file_atomic(out, line_plot_png(plot));
+}
+
+std::vector<fs::path> write_timeseries_plots(const TimeSeries &ts, const fs::path &out_dir,
+                                             const std::string &case_name, int width) {
+    auto need = [&](const char *name) -> const std::vector<double> & {
+        const std::vector<double> *c = ts.column(name);
+        if (c == nullptr)
+            throw IoError("timeseries.csv has no column '" + std::string(name) + "'");
+        return *c;
+    };
+    const std::vector<double> &t = need("time");
+    const int height = static_cast<int>(std::lround(0.6 * width));
+    const std::string suffix = case_name.empty() ? "" : "  \xE2\x80\x94  " + case_name;
+    std::vector<fs::path> written;
+    auto chart = [&](const std::string &file, const std::string &title, const std::string &ylabel,
+                     std::vector<PlotSeries> series) {
+        LinePlot p;
+        p.title = title + suffix;
+        p.x_label = "time (s)";
+        p.y_label = ylabel;
+        p.series = std::move(series);
+        p.width = width;
+        p.height = height;
+        write_line_plot(p, out_dir / file);
+        written.push_back(out_dir / file);
+    };
+    const Rgb blue = {0.12, 0.35, 0.70}, red = {0.80, 0.12, 0.10}, green = {0.10, 0.55, 0.30};
+    chart("plot_kinetic_energy.png", "Kinetic energy", "kinetic energy (J/m)",
+          {{"kinetic energy", t, need("kinetic_energy"), blue, 2.5, false}});
+    if (const auto *r = ts.column("runout"))
+        chart("plot_runout.png", "Runout", "runout (m)", {{"runout", t, *r, green, 2.5, false}});
+    const auto *intact = ts.column("bonds_intact");
+    const bool bonded = intact != nullptr &&
+                        std::any_of(intact->begin(), intact->end(), [](double v) { return v > 0; });
+    if (bonded) {
+        chart("plot_bonds_intact.png", "Intact bonds", "intact bonds (count)",
+              {{"intact bonds", t, *intact, ink, 2.5, false}});
+        chart("plot_cracks.png", "Cracks by mode", "cracks so far (count)",
+              {{"tension", t, need("cracks_tension"), blue, 2.0, false},
+               {"shear", t, need("cracks_shear"), red, 3.5, false}});
+        chart("plot_blocks.png", "Blocks of the intact bond network", "blocks (count)",
+              {{"blocks", t, need("blocks"), green, 2.5, false}});
+    }
+    return written;
+}
+
+} // namespace mdem

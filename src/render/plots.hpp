@@ -1,0 +1,56 @@
+// Line charts of a run's numbers over time (timeseries.csv): kinetic energy, intact bonds,
+// cracks by mode, blocks, runout. Small PNGs with axes, ticks, labels with units and a
+// legend, drawn with cairo by our own plotting code.
+#pragma once
+
+#include "render/renderer.hpp"
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace mdem {
+
+// A CSV table of numbers with a header row: the columns of a run's timeseries.csv.
+struct TimeSeries {
+    std::vector<std::string> names;
+    std::vector<std::vector<double>> columns; // columns[k] has one value per row
+    std::size_t rows() const { return columns.empty() ? 0 : columns[0].size(); }
+    // The column of that name, or nullptr.
+    const std::vector<double> *column(std::string_view name) const;
+};
+
+// Reads a numeric CSV with a header row. Throws IoError naming the file and the line.
+TimeSeries read_timeseries_csv(const std::filesystem::path &path);
+
+struct PlotSeries {
+    std::string label;
+    std::vector<double> x, y;
+    Rgb colour{0.0, 0.0, 0.0};
+    double line_width = 2.0; // px at a plot width of 1000 px
+    bool dashed = false;
+};
+
+struct LinePlot {
+    std::string title;
+    std::string x_label; // with its unit, e.g. "time (s)"
+    std::string y_label; // with its unit, e.g. "kinetic energy (J/m)"
+    std::vector<PlotSeries> series;
+    int width = 1000, height = 600; // px
+};
+
+// The chart as PNG bytes, and written to a file (atomically). Throws RenderError or IoError.
+std::string line_plot_png(const LinePlot &plot);
+void write_line_plot(const LinePlot &plot, const std::filesystem::path &out);
+
+// The standard charts of a run: plot_kinetic_energy.png and plot_runout.png always, and
+// for a run with bonds plot_bonds_intact.png, plot_cracks.png (tension and shear) and
+// plot_blocks.png. `width` is the chart width in px (height 0.6 of it). Returns the files
+// written, in order.
+std::vector<std::filesystem::path> write_timeseries_plots(const TimeSeries &ts,
+                                                          const std::filesystem::path &out_dir,
+                                                          const std::string &case_name,
+                                                          int width = 1000);
+
+} // namespace mdem

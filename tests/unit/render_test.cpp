@@ -1,0 +1,507 @@
+// Unit tests of mdem_render: a small synthetic frame (a few disks, bonds, one tension and
+// one shear crack) drawn in every view, read back with cairo and looked at in given places:
+// the picture's size, that it is not blank, the colour map's top colour on the fastest
+// disk, the dark shade of a moved disk, bond lines where bonds are and not elsewhere, and
+// a bold shear crack against a thin tension crack. Also the charts, reading a run
+// directory back into frames, and the animation's ffmpeg handling.
+#include <gtest/gtest.h>
+
+#include <cairo.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/bond_network.hpp"
+#include "core/particle_store.hpp"
+#include "core/world.hpp"
+#include "io/atomic_file.hpp"
+#include "io/network_vtk.hpp"
+#include "io/vtk_writer.hpp"
+#include "render/animation.hpp"
+#include "render/frame.hpp"
+#include "render/plots.hpp"
+#include "render/renderer.hpp"
+
+namespace fs = std::filesystem;
+using namespace mdem;
+
+namespace {
+
+class TempDir {
+public:
+    TempDir() {
+        static int counter = 0;
+        path_ = fs::temp_directory_path() / ("mdem_render_test_" + std::to_string(::getpid()) +
+                                             "_" + std::to_string(counter++));
+        fs::remove_all(path_);
+        fs::create_directories(path_);
+    }
+    TempDir(const TempDir &) = delete;
+    TempDir &operator=(const TempDir &) = delete;
+    ~TempDir() {
+        std::error_code ec;
+        fs::remove_all(path_, ec);
+    }
+    const fs::path &path() const { return path_; }
+    fs::path operator/(const std::string &name) const { return path_ / name; }
+
+private:
+    fs::path path_;
+};
+
+struct Pixel {
+    int r, g, b;
+};
+
+// A PNG read back with cairo.
+class Png {
+public:
+    explicit Png(const fs::path &file) {
+        s_ = cairo_image_surface_create_from_png(file.c_str());
+        ok_ = cairo_surface_status(s_) == CAIRO_STATUS_SUCCESS;
+        if (ok_) {
+            cairo_surface_flush(s_);
+            data_ = cairo_image_surface_get_data(s_);
+            stride_ = cairo_image_surface_get_stride(s_);
+        }
+    }
+    Png(const Png &) = delete;
+    Png &operator=(const Png &) = delete;
+    ~Png() { cairo_surface_destroy(s_); }
+    bool ok() const { return ok_; }
+    int width() const { return ok_ ? cairo_image_surface_get_width(s_) : 0; }
+    int height() const { return ok_ ? cairo_image_surface_get_height(s_) : 0; }
+    Pixel at(double x, double y) const {
+        const int px = static_cast<int>(std::floor(x)), py = static_cast<int>(std::floor(y));
+        if (!ok_ || px < 0 || py < 0 || px >= width() || py >= height())
+            return {-1, -1, -1};
+        std::uint32_t v = 0;
+        std::memcpy(&v, data_ + py * stride_ + 4 * px, 4);
+        return {static_cast<int>((v >> 16) & 255U), static_cast<int>((v >> 8) & 255U),
+                static_cast<int>(v & 255U)};
+    }
+    // Share of pixels that are not white, and the number of distinct colours.
+    double ink_fraction() const {
+        std::size_t n = 0;
+        for (int y = 0; y < height(); ++y)
+            for (int x = 0; x < width(); ++x) {
+                const Pixel p = at(x, y);
+                n += (p.r < 250 || p.g < 250 || p.b < 250) ? 1 : 0;
+            }
+        return static_cast<double>(n) / (static_cast<double>(width()) * height());
+    }
+    std::size_t colours() const {
+        std::set<int> seen;
+        for (int y = 0; y < height(); y += 2)
+            for (int x = 0; x < width(); x += 2) {
+                const Pixel p = at(x, y);
+                seen.insert(p.r << 16 | p.g << 8 | p.b);
+            }
+        return seen.size();
+    }
+    bool has_colour(Rgb c, int tol) const {
+        for (int y = 0; y < height(); ++y)
+            for (int x = 0; x < width(); ++x)
+                if (near(at(x, y), c, tol))
+                    return true;
+        return false;
+    }
+
+    static bool near(Pixel p, Rgb c, int tol) {
+        return std::abs(p.r - static_cast<int>(std::lround(255 * c.r))) <= tol &&
+               std::abs(p.g - static_cast<int>(std::lround(255 * c.g))) <= tol &&
+               std::abs(p.b - static_cast<int>(std::lround(255 * c.b))) <= tol;
+    }
+
+private:
+    cairo_surface_t *s_ = nullptr;
+    bool ok_ = false;
+    unsigned char *data_ = nullptr;
+    int stride_ = 0;
+};
+
+double luminance(Pixel p) {
+    return (0.2126 * p.r + 0.7152 * p.g + 0.0722 * p.b) / 255.0;
+}
+
+// Disks 0..5 in a row at z = 0.3, 0.3 m apart (gaps of 0.1 m), plus one fixed floor grain.
+// Disk 4 is the fastest (2 m/s) and disk 2 has moved 0.2 m. Bonds 0-1 and 1-2; a tension
+// crack between 3 and 4, a shear crack between 4 and 5 (the pairs as they are now).
+RenderFrame synthetic_frame() {
+    RenderFrame f;
+    f.time = 0.4;
+    const double speeds[] = {0.0, 0.5, 1.0, 1.5, 2.0, 0.25};
+    for (int k = 0; k < 6; ++k)
+        f.add_disk(0.3 + 0.3 * k, 0.3, 0.1, speeds[k], k == 2 ? 0.2 : 0.001, false, 10 + k);
+    f.add_disk(1.0, 0.05, 0.05, 0.0, 0.0, true, 99);
+    f.has_bonds = true;
+    f.bonds = {{0, 1}, {1, 2}};
+    f.cracks.push_back({0.1, 13, 14, 1.35, 0.3, 1.0, 0.0, BreakMode::tension});
+    f.cracks.push_back({0.3, 14, 15, 1.65, 0.3, 1.0, 0.0, BreakMode::shear});
+    return f;
+}
+
+RenderScene synthetic_scene() {
+    RenderScene s;
+    s.case_name = "synthetic";
+    s.box_width = 2.0;
+    s.floor_length = 1.0;
+    s.right_removed_at = 0.0;
+    return s;
+}
+
+// Pixels darker than half along the line from (x0, z0) to (x1, z1) (metres), one sample
+// per pixel.
+int dark_pixels_along(const Png &png, const PictureGeometry &g, double x0, double z0, double x1,
+                      double z1) {
+    const double len = std::hypot(g.px(x1) - g.px(x0), g.py(z1) - g.py(z0));
+    const int n = static_cast<int>(std::ceil(len));
+    int dark = 0;
+    for (int k = 0; k <= n; ++k) {
+        const double a = static_cast<double>(k) / n;
+        const Pixel p = png.at(g.px(x0 + a * (x1 - x0)), g.py(z0 + a * (z1 - z0)));
+        dark += luminance(p) < 0.5 ? 1 : 0;
+    }
+    return dark;
+}
+
+std::string file_text(const fs::path &p) {
+    std::ifstream in(p, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+} // namespace
+
+TEST(Render, ViewNamesAndNiceNumbers) {
+    for (const View v : all_views)
+        EXPECT_EQ(view_from_name(view_name(v)), v);
+    EXPECT_FALSE(view_from_name("velocity").has_value());
+    EXPECT_DOUBLE_EQ(nice_ceil(2.0), 2.0);
+    EXPECT_DOUBLE_EQ(nice_ceil(5.13), 6.0);
+    EXPECT_DOUBLE_EQ(nice_ceil(0.0731), 0.08);
+    EXPECT_DOUBLE_EQ(nice_step(10.0, 5), 2.0);
+    EXPECT_DOUBLE_EQ(nice_step(1.0, 4), 0.25);
+    EXPECT_NEAR(default_threshold(0.099), 0.05, 1e-15);
+    EXPECT_NEAR(default_threshold(0.1), 0.05, 1e-15);
+    EXPECT_EQ(time_text(0.4, 2), "t = 0.40 s");
+    EXPECT_EQ(fixed_time(4.0, 2), "4.00");
+    const Rgb top = colour_map(1.0), bottom = colour_map(-1.0);
+    EXPECT_NEAR(top.r, 253 / 255.0, 1e-12);
+    EXPECT_NEAR(bottom.b, 84 / 255.0, 1e-12);
+    EXPECT_GT(shear_line_width(1600), 2.0 * tension_line_width(1600));
+}
+
+TEST(Render, EveryViewHasTheRequestedSizeAndIsNotBlank) {
+    TempDir dir;
+    const RenderFrame f = synthetic_frame();
+    const RenderScene scene = synthetic_scene();
+    for (const int width : {800, 1600}) {
+        const RenderOptions o = run_options(std::span<const RenderFrame>(&f, 1), scene, width);
+        const PictureGeometry g = picture_geometry(f, scene, o);
+        for (const View v : all_views) {
+            const fs::path file =
+                dir / (std::string(view_name(v)) + std::to_string(width) + ".png");
+            render_view(f, v, scene, o, file);
+            Png png(file);
+            ASSERT_TRUE(png.ok()) << file;
+            EXPECT_EQ(png.width(), width) << file;
+            EXPECT_EQ(png.height(), g.height) << file;
+            EXPECT_EQ(png.height() % 2, 0) << file;
+            EXPECT_GT(png.height(), 150) << file;
+            EXPECT_GT(png.ink_fraction(), 0.02) << file;
+            EXPECT_GT(png.colours(), 20U) << file;
+            // 1:1: a disk is as wide as it is high
+            EXPECT_GT(g.scale, 0.0);
+        }
+    }
+}
+
+TEST(Render, SpeedViewGivesTheFastestDiskTheTopColour) {
+    TempDir dir;
+    const RenderFrame f = synthetic_frame();
+    const RenderScene scene = synthetic_scene();
+    const RenderOptions o = run_options(std::span<const RenderFrame>(&f, 1), scene, 1600);
+    EXPECT_DOUBLE_EQ(o.speed_max, 2.0);
+    const PictureGeometry g = picture_geometry(f, scene, o);
+    render_view(f, View::speed, scene, o, dir / "speed.png");
+    Png png(dir / "speed.png");
+    ASSERT_TRUE(png.ok());
+    EXPECT_TRUE(Png::near(png.at(g.px(f.x[4]), g.py(f.z[4])), colour_map(1.0), 2));
+    EXPECT_TRUE(Png::near(png.at(g.px(f.x[0]), g.py(f.z[0])), colour_map(0.0), 2));
+    EXPECT_TRUE(Png::near(png.at(g.px(f.x[2]), g.py(f.z[2])), colour_map(0.5), 2));
+    EXPECT_TRUE(Png::near(png.at(g.px(f.x[6]), g.py(f.z[6])), palette::fixed_grain, 2));
+    // the colour bar shows the whole map
+    EXPECT_TRUE(png.has_colour(colour_map(1.0), 3));
+    EXPECT_TRUE(png.has_colour(colour_map(0.0), 3));
+}
+
+TEST(Render, DisplacementViewShadesTheMovedDisk) {
+    TempDir dir;
+    const RenderFrame f = synthetic_frame();
+    const RenderScene scene = synthetic_scene();
+    RenderOptions o = run_options(std::span<const RenderFrame>(&f, 1), scene, 1600);
+    EXPECT_NEAR(o.threshold, 0.05, 1e-12);
+    const PictureGeometry g = picture_geometry(f, scene, o);
+    render_view(f, View::displacement, scene, o, dir / "d.png");
+    Png png(dir / "d.png");
+    ASSERT_TRUE(png.ok());
+    const Pixel moved = png.at(g.px(f.x[2]), g.py(f.z[2]));
+    const Pixel still = png.at(g.px(f.x[1]), g.py(f.z[1]));
+    EXPECT_TRUE(Png::near(moved, palette::moved, 2));
+    EXPECT_LT(luminance(moved), 0.35);
+    EXPECT_TRUE(Png::near(still, palette::still, 2));
+    EXPECT_GT(luminance(still), 0.8);
+    // a threshold above the displacement leaves it light
+    o.threshold = 0.5;
+    render_view(f, View::displacement, scene, o, dir / "d2.png");
+    Png png2(dir / "d2.png");
+    EXPECT_TRUE(Png::near(png2.at(g.px(f.x[2]), g.py(f.z[2])), palette::still, 2));
+}
+
+TEST(Render, BondsViewDrawsIntactBondsOnly) {
+    TempDir dir;
+    const RenderFrame f = synthetic_frame();
+    const RenderScene scene = synthetic_scene();
+    const RenderOptions o = run_options(std::span<const RenderFrame>(&f, 1), scene, 1600);
+    const PictureGeometry g = picture_geometry(f, scene, o);
+    render_view(f, View::bonds, scene, o, dir / "b.png");
+    Png png(dir / "b.png");
+    ASSERT_TRUE(png.ok());
+    // in the gap between disks 0 and 1 (bonded) and between 3 and 4 (not bonded)
+    const double z = f.z[0];
+    EXPECT_GT(dark_pixels_along(png, g, 0.45, z - 0.03, 0.45, z + 0.03), 0);
+    EXPECT_EQ(dark_pixels_along(png, g, 1.35, z - 0.03, 1.35, z + 0.03), 0);
+    // disk interiors stay light (outlines only)
+    EXPECT_GT(luminance(png.at(g.px(f.x[3]), g.py(f.z[3]))), 0.9);
+}
+
+TEST(Render, CracksViewDrawsShearBoldAndTensionThin) {
+    TempDir dir;
+    const RenderFrame f = synthetic_frame();
+    const RenderScene scene = synthetic_scene();
+    const RenderOptions o = run_options(std::span<const RenderFrame>(&f, 1), scene, 1600);
+    const PictureGeometry g = picture_geometry(f, scene, o);
+    render_view(f, View::cracks, scene, o, dir / "c.png");
+    Png png(dir / "c.png");
+    ASSERT_TRUE(png.ok());
+    // Lines along the bond (x) through each crack's midpoint, inside the gap of the pair.
+    const double z = f.z[0];
+    const int thin = dark_pixels_along(png, g, 1.35 - 0.035, z, 1.35 + 0.035, z);
+    const int bold = dark_pixels_along(png, g, 1.65 - 0.035, z, 1.65 + 0.035, z);
+    EXPECT_GE(thin, 1);
+    EXPECT_LE(thin, 3);
+    EXPECT_GE(bold, 3);
+    EXPECT_GE(bold, thin + 2);
+    EXPECT_TRUE(Png::near(png.at(g.px(1.65), g.py(z)), palette::shear, 10));
+    EXPECT_TRUE(png.has_colour(palette::tension, 10));
+    // each crack is across its bond: it reaches up and down, not along the bond
+    EXPECT_GT(dark_pixels_along(png, g, 1.65, z - 0.09, 1.65, z + 0.09), 60);
+}
+
+TEST(Render, CracksMoveWithTheirPairUnlessAskedOtherwise) {
+    RenderFrame f = synthetic_frame();
+    f.cracks[0].x = 5.0; // where it broke, far from where the pair is now
+    f.cracks[0].nz = 1.0;
+    f.cracks[0].nx = 0.0;
+    const auto now = crack_marks(f);
+    EXPECT_DOUBLE_EQ(now[0].x, 1.35);
+    EXPECT_DOUBLE_EQ(now[0].nx, 1.0);
+    EXPECT_DOUBLE_EQ(now[0].nz, 0.0);
+    const auto then = crack_marks(f, true);
+    EXPECT_DOUBLE_EQ(then[0].x, 5.0);
+    f.cracks[1].id_j = 12345; // pair not in the frame: stays where it broke
+    EXPECT_DOUBLE_EQ(crack_marks(f)[1].x, 1.65);
+}
+
+TEST(Render, ExtentIsSharedAndCoversEveryFrame) {
+    RenderFrame a = synthetic_frame(), b = synthetic_frame();
+    b.x[5] = 4.0;
+    b.z[5] = 1.0;
+    const RenderScene scene = synthetic_scene();
+    const std::vector<RenderFrame> frames = {a, b};
+    const Extent e = run_extent(frames, scene);
+    EXPECT_LT(e.xmin, 0.0); // the left wall is in view
+    EXPECT_GT(e.xmax, 4.1); // the farthest disk of any frame
+    EXPECT_GT(e.zmax, 1.1);
+    EXPECT_LT(e.zmin, 0.0); // the ground below the floor
+    const RenderOptions o = run_options(frames, scene, 1000);
+    EXPECT_EQ(picture_geometry(a, scene, o).height, picture_geometry(b, scene, o).height);
+    EXPECT_DOUBLE_EQ(picture_geometry(a, scene, o).scale, picture_geometry(b, scene, o).scale);
+}
+
+TEST(Render, BadWidthIsRefused) {
+    const RenderFrame f = synthetic_frame();
+    RenderOptions o;
+    o.width = 50;
+    EXPECT_THROW((void)render_png(f, View::speed, synthetic_scene(), o), RenderError);
+}
+
+TEST(Render, TimeSeriesChartsFromCsv) {
+    TempDir dir;
+    std::string csv = "time,kinetic_energy,contacts,max_speed,runout,lost,bonds_intact,"
+                      "cracks_tension,cracks_shear,blocks,largest_block_fraction\n";
+    for (int k = 0; k <= 40; ++k) {
+        const double t = 0.1 * k;
+        csv += std::to_string(t) + "," + std::to_string(1000.0 * t * std::exp(-t)) + ",10," +
+               "1.0," + std::to_string(10.0 + t) + ",0," + std::to_string(100 - 2 * k) + "," +
+               std::to_string(k) + "," + std::to_string(k / 2) + "," + std::to_string(1 + k / 10) +
+               ",0.9\n";
+    }
+    write_file_atomic(dir / "timeseries.csv", csv);
+    const TimeSeries ts = read_timeseries_csv(dir / "timeseries.csv");
+    EXPECT_EQ(ts.rows(), 41U);
+    ASSERT_NE(ts.column("cracks_shear"), nullptr);
+    EXPECT_EQ(ts.column("cracks_shear")->back(), 20.0);
+    const auto files = write_timeseries_plots(ts, dir.path(), "synthetic", 1000);
+    ASSERT_EQ(files.size(), 5U);
+    for (const fs::path &p : files) {
+        Png png(p);
+        ASSERT_TRUE(png.ok()) << p;
+        EXPECT_EQ(png.width(), 1000) << p;
+        EXPECT_EQ(png.height(), 600) << p;
+        EXPECT_GT(png.ink_fraction(), 0.01) << p;
+    }
+    Png cracks(dir / "plot_cracks.png");
+    EXPECT_TRUE(cracks.has_colour({0.12, 0.35, 0.70}, 3)); // tension line
+    EXPECT_TRUE(cracks.has_colour({0.80, 0.12, 0.10}, 3)); // shear line
+
+    // a run without bonds: only the kinetic energy and runout
+    std::string plain = "time,kinetic_energy,runout\n0,0,10\n1,5,11\n";
+    write_file_atomic(dir / "plain.csv", plain);
+    TempDir out;
+    EXPECT_EQ(
+        write_timeseries_plots(read_timeseries_csv(dir / "plain.csv"), out.path(), "", 800).size(),
+        2U);
+    write_file_atomic(dir / "bad.csv", "time,kinetic_energy\n0,abc\n");
+    try {
+        (void)read_timeseries_csv(dir / "bad.csv");
+        ADD_FAILURE() << "no IoError";
+    } catch (const IoError &e) {
+        EXPECT_NE(std::string(e.what()).find("bad.csv: line 2"), std::string::npos) << e.what();
+    }
+}
+
+TEST(Render, FramesFromRunReadTheRecordedFiles) {
+    TempDir dir;
+    fs::create_directories(dir / "snapshots");
+    ParticleStore p;
+    for (int k = 0; k < 4; ++k)
+        p.add(0.2 + 0.2 * k, 0.1, 0.1, 2000.0);
+    p.add(0.5, 0.3, 0.1, 2000.0);
+    p.mark_reference();
+    BondNetwork bonds;
+    BondLaw law;
+    ASSERT_GT(bonds.form(p, law), 3U);
+    const std::size_t formed = bonds.bonds().size();
+    std::vector<std::pair<double, std::string>> pf, bf;
+    for (int k = 0; k < 3; ++k) {
+        const double t = 0.1 * k;
+        p.x[4] += 0.1 * k;
+        p.vx[4] = 1.0 * k;
+        const std::string pn = "snapshots/particles_00000" + std::to_string(k) + ".vtp";
+        const std::string bn = "snapshots/bonds_00000" + std::to_string(k) + ".vtp";
+        write_file_atomic(dir / pn, particles_to_vtp(p, t));
+        write_file_atomic(dir / bn, bonds_to_vtp(p, bonds, t));
+        pf.emplace_back(t, pn);
+        bf.emplace_back(t, bn);
+    }
+    write_file_atomic(dir / "particles.pvd", pvd_collection(pf));
+    write_file_atomic(dir / "bonds.pvd", pvd_collection(bf));
+    write_file_atomic(dir / "cracks.csv", "time,id_i,id_j,x,z,nx,nz,mode\n"
+                                          "0.05,0,1,0.3,0.1,1,0,tension\n"
+                                          "0.2,1,2,0.5,0.1,1,0,shear\n");
+    const std::vector<RenderFrame> frames = frames_from_run(dir.path());
+    ASSERT_EQ(frames.size(), 3U);
+    EXPECT_DOUBLE_EQ(frames[1].time, 0.1);
+    EXPECT_EQ(frames[0].size(), 5U);
+    EXPECT_EQ(frames[0].bonds.size(), formed);
+    EXPECT_TRUE(frames[0].has_bonds);
+    EXPECT_EQ(frames[0].cracks.size(), 0U);
+    EXPECT_EQ(frames[1].cracks.size(), 1U);
+    EXPECT_EQ(frames[2].cracks.size(), 2U);
+    EXPECT_EQ(frames[2].cracks[1].mode, BreakMode::shear);
+    EXPECT_DOUBLE_EQ(frames[2].speed[4], 2.0);
+    EXPECT_NEAR(frames[2].displacement[4], 0.3, 1e-12);
+    EXPECT_EQ(frames[2].id[3], p.id[3]);
+
+    // a damaged cracks.csv names itself
+    write_file_atomic(dir / "cracks.csv", "time,id_i,id_j,x,z,nx,nz,mode\n0.1,0,1,0,0,1,0,slip\n");
+    try {
+        (void)frames_from_run(dir.path());
+        ADD_FAILURE() << "no IoError";
+    } catch (const IoError &e) {
+        EXPECT_NE(std::string(e.what()).find("cracks.csv: line 2"), std::string::npos) << e.what();
+    }
+    TempDir empty;
+    EXPECT_THROW((void)frames_from_run(empty.path()), IoError);
+}
+
+TEST(Render, FrameFromWorld) {
+    WorldDef def;
+    def.box.width = 2.0;
+    World w(def);
+    w.particles.add(0.5, 0.1, 0.1, 2000.0);
+    w.particles.add(0.7, 0.1, 0.1, 2000.0, 0.5, 0.0);
+    w.initialise();
+    std::vector<CrackEvent> cracks = {{0.0, 0, 1, 0.6, 0.1, 1, 0, BreakMode::tension},
+                                      {9.0, 0, 1, 0.6, 0.1, 1, 0, BreakMode::shear}};
+    const RenderFrame f = frame_from_world(w, cracks);
+    EXPECT_EQ(f.size(), 2U);
+    EXPECT_DOUBLE_EQ(f.speed[1], 0.5);
+    EXPECT_EQ(f.cracks.size(), 1U); // only those up to the world's time
+    EXPECT_FALSE(f.has_bonds);
+}
+
+TEST(Render, AnimationNeedsFfmpegAndSaysSo) {
+    TempDir dir;
+    const RenderFrame f = synthetic_frame();
+    const std::vector<RenderFrame> frames = {f, f, f};
+    const RenderScene scene = synthetic_scene();
+    const RenderOptions o = run_options(frames, scene, 640);
+    EXPECT_FALSE(find_on_path("mdem-no-such-program-here").has_value());
+    const char *old = std::getenv("PATH");
+    const std::string saved = old ? old : "";
+    ::setenv("PATH", (dir.path() / "empty").c_str(), 1);
+    try {
+        animate(frames, View::speed, scene, o, dir / "a.mp4");
+        ADD_FAILURE() << "no RenderError without ffmpeg";
+    } catch (const RenderError &e) {
+        EXPECT_EQ(std::string(e.what()), std::string(ffmpeg_missing_message));
+    }
+    ::setenv("PATH", saved.c_str(), 1);
+    EXPECT_FALSE(fs::exists(dir / "a.mp4"));
+}
+
+TEST(Render, AnimationMakesAnMp4WhenFfmpegIsPresent) {
+    if (!find_on_path("ffmpeg"))
+        GTEST_SKIP() << "ffmpeg is not installed";
+    TempDir dir;
+    RenderFrame f = synthetic_frame();
+    std::vector<RenderFrame> frames;
+    for (int k = 0; k < 5; ++k) {
+        f.time = 0.1 * k;
+        f.x[4] += 0.05;
+        frames.push_back(f);
+    }
+    const RenderScene scene = synthetic_scene();
+    const RenderOptions o = run_options(frames, scene, 641); // odd width: padded to even
+    animate(frames, View::speed, scene, o, dir / "speed.mp4");
+    ASSERT_TRUE(fs::exists(dir / "speed.mp4"));
+    const std::string mp4 = file_text(dir / "speed.mp4");
+    ASSERT_GT(mp4.size(), 1000U);
+    EXPECT_EQ(mp4.substr(4, 4), "ftyp");
+    // nothing else left behind
+    std::size_t entries = 0;
+    for ([[maybe_unused]] const auto &e : fs::directory_iterator(dir.path()))
+        ++entries;
+    EXPECT_EQ(entries, 1U);
+}
