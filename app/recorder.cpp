@@ -48,7 +48,7 @@ Recorder::Recorder(fs::path dir, const Scenario &s, std::vector<std::size_t> pro
     row_every_ = s.output.timeseries ? steps_between(s.output.timeseries_every, s.run.dt) : 0;
     floor_level_ = floor_level(s);
     timeseries_ = "time,kinetic_energy,contacts,max_speed,runout,lost,bonds_intact,"
-                  "cracks_tension,cracks_shear,blocks,largest_block_fraction\n";
+                  "cracks_tension,cracks_shear,blocks,largest_block_fraction,displaced_fraction\n";
     probes_csv_ = "time,probe,id,x,z,vx,vz,ax,az\n";
 }
 
@@ -121,7 +121,8 @@ void Recorder::add_row(const World &w) {
                    "," + std::to_string(bn.bonds().size()) + "," +
                    std::to_string(bn.tension_breaks()) + "," + std::to_string(bn.shear_breaks()) +
                    "," + std::to_string(bn.formed() ? st.blocks : 0) + "," +
-                   num(bn.formed() ? st.largest_fraction : 0.0) + "\n";
+                   num(bn.formed() ? st.largest_fraction : 0.0) + "," +
+                   num(displaced_fraction(w.particles, s_.output.displaced_threshold)) + "\n";
 }
 
 void Recorder::write_tables() const {

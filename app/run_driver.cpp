@@ -286,6 +286,7 @@ void write_summary(const Prepared &p, const World &w, const Recorder &rec, doubl
     j["cracks_shear"] = w.bonds().shear_breaks();
     j["blocks"] = w.bonds().formed() ? blocks.blocks : 0;
     j["largest_block_fraction"] = w.bonds().formed() ? blocks.largest_fraction : 0.0;
+    j["displaced_fraction"] = displaced_fraction(w.particles, s.output.displaced_threshold);
     j["contacts"] = w.contact_count();
     j["lost"] = w.lost_count();
     j["floor"] = s.box.floor;

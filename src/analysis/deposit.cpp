@@ -78,4 +78,17 @@ SurfaceFit deposit_angle(const ParticleStore &p, double floor_level) {
     return fit;
 }
 
+double displaced_fraction(const ParticleStore &p, double threshold) {
+    std::size_t n = 0, moved = 0;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.fixed[i])
+            continue;
+        ++n;
+        const double dx = p.x[i] - p.x0[i], dz = p.z[i] - p.z0[i];
+        // A lost disk (fallen off the floor) has moved by definition.
+        moved += (!p.active[i] || dx * dx + dz * dz > threshold * threshold) ? 1U : 0U;
+    }
+    return n ? static_cast<double>(moved) / static_cast<double>(n) : 0.0;
+}
+
 } // namespace mdem

@@ -27,4 +27,8 @@ struct SurfaceFit {
 // See docs/physics.md, "Deposit angle".
 SurfaceFit deposit_angle(const ParticleStore &p, double floor_level = 0.0);
 
+// The share of the mobile disks that have moved more than `threshold` (m) from their
+// initial place (Fig. 11 of the paper shades them).
+double displaced_fraction(const ParticleStore &p, double threshold);
+
 } // namespace mdem

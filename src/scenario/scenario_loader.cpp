@@ -244,6 +244,7 @@ const std::vector<KeyDesc> &keys() {
         MDEM_KEY(output.final_csv, "", any()),
         MDEM_KEY(output.block_min_size, "disks", ge(1)),
         MDEM_KEY(output.checkpoint_every, "s", ge(0)),
+        MDEM_KEY(output.displaced_threshold, "m", gt(0)),
     };
     return table;
 }

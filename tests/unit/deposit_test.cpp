@@ -43,5 +43,17 @@ TEST(Runout, IsTheFarthestEdgeOfADiskOnTheFloor) {
     EXPECT_DOUBLE_EQ(runout(p), 4.1);
 }
 
+TEST(DisplacedFraction, CountsTheDisksMovedFartherThanTheThreshold) {
+    ParticleStore p;
+    for (int k = 0; k < 4; ++k)
+        p.add(1.0 + k, 0.1, 0.1, 2000.0);
+    p.add(9.0, 0.0, 0.1, 2000.0);
+    p.fix(4);        // a floor grain does not count
+    p.x[1] += 0.049; // below the threshold
+    p.z[2] += 0.051; // above it
+    p.active[3] = 0; // lost: moved by definition
+    EXPECT_DOUBLE_EQ(displaced_fraction(p, 0.05), 0.5);
+}
+
 } // namespace
 } // namespace mdem
