@@ -252,7 +252,8 @@ void stabilise(const Scenario &s, World &w, const BuildProgress &progress) {
         }
     }
     w.hold_schedule = false;
-    w.bonds().rereference(w.particles);
+    if (st.rereference)
+        w.bonds().rereference(w.particles);
     w.reset_clock();
 }
 

@@ -89,6 +89,10 @@ struct CutSpec {
 struct StabiliseSpec {
     double duration = 0.0;   // s; 0: no stabilising stage
     double rest_speed = 0.0; // m/s; 0: always run the whole duration
+    // Make the bonds passive at the end (d := b). A slope steeper than the friction angle
+    // is held by its bonds' forces, so making them passive releases it at t = 0; false
+    // keeps the forces the stage reached (the bonds' neutral state stays the formation).
+    bool rereference = true;
 };
 
 // A recording point, as an accelerometer in a shaking-table model: one disk, given by its
@@ -106,9 +110,9 @@ struct OutputSpec {
     bool vtk = true;
     bool timeseries = true;
     bool final_csv = true;
-    std::int64_t block_min_size = 10; // disks: smaller pieces are not counted as blocks
+    std::int64_t block_min_size = 10;  // disks: smaller pieces are not counted as blocks
     double displaced_threshold = 0.05; // m: a disk farther than this from its start has moved
-    double checkpoint_every = 1.0;    // s of simulated time between checkpoints; 0: only at the end
+    double checkpoint_every = 1.0; // s of simulated time between checkpoints; 0: only at the end
 };
 
 struct Scenario {

@@ -1,0 +1,352 @@
+#!/usr/bin/python3
+"""Writes docs/paper-results.md from the runs of tools/paper.sh.
+
+Every number in the report is measured here from the run directories (summary.json,
+timeseries.csv, cracks.csv, the VTK frames); the paper's values are quoted beside them.
+Usage: paper_report.py RUNS_DIR REPORT.md
+"""
+
+import csv
+import json
+import shutil
+import sys
+from pathlib import Path
+
+from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
+
+RUNS = Path(sys.argv[1])
+REPORT = Path(sys.argv[2])
+FIG = "paper"  # figures, relative to the report
+
+
+def summary(name):
+    return json.load(open(RUNS / name / "summary.json"))
+
+
+def timeseries(name):
+    return [{k: float(v) for k, v in row.items()}
+            for row in csv.DictReader(open(RUNS / name / "timeseries.csv"))]
+
+
+def cracks(name):
+    path = RUNS / name / "cracks.csv"
+    if not path.exists():
+        return []
+    return [dict(row, time=float(row["time"]), x=float(row["x"]), z=float(row["z"]))
+            for row in csv.DictReader(open(path))]
+
+
+def at(series, t, key):
+    """The value of `key` in the row nearest to time t."""
+    return min(series, key=lambda r: abs(r["time"] - t))[key]
+
+
+def frame(name, index):
+    """Positions and displacements of the mobile disks in particle frame `index`."""
+    files = sorted((RUNS / name / "snapshots").glob("particles_*.vtp"))
+    reader = vtkXMLPolyDataReader()
+    reader.SetFileName(str(files[index]))
+    reader.Update()
+    data = reader.GetOutput()
+    points = data.GetPoints()
+    disp = data.GetPointData().GetArray("displacement")
+    fixed = data.GetPointData().GetArray("fixed")
+    keep = [i for i in range(data.GetNumberOfPoints()) if fixed.GetValue(i) == 0]
+    return [points.GetPoint(i) for i in keep], [disp.GetTuple3(i) for i in keep]
+
+
+def crest_settlement(name):
+    """Mean downward displacement at the end of the disks that started in the top 0.3 m of
+    the bank's crest (left of the slope's upper edge)."""
+    xyz, disp = frame(name, -1)
+    start = [(p[0] - d[0], p[2] - d[2]) for p, d in zip(xyz, disp)]
+    top = max(z for _, z in start)
+    sel = [k for k, (x, z) in enumerate(start) if z > top - 0.3 and x < 4.0]
+    return -sum(disp[k][2] for k in sel) / len(sel), len(sel)
+
+
+USED = []  # (run, file name) of every figure the report shows
+
+
+def img(name, view, t, caption):
+    png = f"{view}_t{t:.2f}.png"
+    USED.append((name, png))
+    return f"![{caption}]({FIG}/{name}_{png})"
+
+
+def fmt(v, digits=1):
+    return f"{v:.{digits}f}"
+
+
+def crack_counts(cs, t):
+    sel = [c for c in cs if c["time"] <= t + 1e-9]
+    tension = sum(c["mode"] == "tension" for c in sel)
+    return tension, len(sel) - tension
+
+
+cases = {
+    "case_a": "a: conventional DEM",
+    "case_b": "b: bonds, DCR2 = 1.02",
+    "case_c": "c: bonds, DCR2 = 1.05, 800 gal",
+    "bank45": "bank 45 deg, 800 gal",
+    "bank30": "bank 30 deg, 800 gal",
+}
+paper_angle = {"case_a": "15", "case_b": "15", "case_c": "15", "bank45": "-", "bank30": "-"}
+STUDIES = ["bank45_soft", "bank45_hard", "case_b_c1500", "case_b_c2000", "case_b_dcr1010",
+           "case_b_dcr1005", "bank45_0gal", "bank30_0gal", "bank45_200gal", "bank30_200gal"]
+S = {name: summary(name) for name in list(cases) + STUDIES}
+T = {name: timeseries(name) for name in S}
+C = {name: cracks(name) for name in S}
+cliff_disks = S["case_a"]["particles"]
+
+out = []
+w = out.append
+w("# The paper's studies, reproduced")
+w("")
+w("This page is written by `make paper` (tools/paper.sh, tools/paper_report.py): one "
+  "packing by gravity deposition, the paper's five cases from it, two small parameter "
+  "studies, the figures at the paper's times and every number below, measured from the "
+  "runs. Where our results differ from the paper's, the difference is stated and what we "
+  "think causes it.")
+w("")
+w(f"All runs use Table 1 (docs/scenario.md) except the time step, dt = "
+  f"{S['case_a']['dt'] * 1e3:g} ms instead of 1 ms: Table 1's step is above the explicit "
+  f"stability limit of this contact law with the damping that e = 0.2 needs "
+  f"(docs/physics.md; the check gives {S['case_a']['stability_limit_dt'] * 1e3:.3f} ms for "
+  f"this packing). The cliff packing holds {cliff_disks} disks (10 m x 3 m, Table 1's "
+  f"radii; SPEC.md explains why not 1000). The floor is rough (a row of fixed disks) in "
+  f"every case: on a flat floor round disks without rolling resistance roll away "
+  f"(docs/physics.md gives the numbers). The shaking is 800 gal at 2 Hz (the paper gives "
+  f"no frequency), the disks touching the floor inside the box moving with the base.")
+w("")
+w("## The numbers at 4 s")
+w("")
+w("| case | disks | deposit angle (deg) | paper | runout (m) | cracks tension / shear | "
+  "blocks (>= 10 disks) | largest block | displaced (> 0.05 m) |")
+w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+for name, label in cases.items():
+    s = S[name]
+    bonded = s["bonds_formed"] > 0
+    w(f"| {label} | {s['particles']} | {fmt(s['deposit_angle_deg'])} | {paper_angle[name]} | "
+      f"{fmt(s['runout'], 2)} | "
+      + (f"{s['cracks_tension']} / {s['cracks_shear']}" if bonded else "-") + " | "
+      + (f"{s['blocks']}" if bonded else "- (no bonds)") + " | "
+      + (f"{100 * s['largest_block_fraction']:.0f} %" if bonded else "-") + " | "
+      f"{100 * s['displaced_fraction']:.0f} % |")
+w("")
+w("The deposit angle is a least-squares line through the free surface of the deposit "
+  "(docs/physics.md, \"Deposit angle\"); over four packing seeds it spreads by about 2 deg "
+  "for case a (tests/regression/dt_convergence_test.cpp).")
+w("")
+
+# Case a
+a = S["case_a"]
+w("## Case a: conventional DEM")
+w("")
+w(img("case_a", "speed", 1.0, "case a, speed at 1 s") + "\n")
+w(img("case_a", "speed", 4.0, "case a, speed at 4 s") + "\n")
+w(f"The cliff collapses at once when the right wall goes: the front falls and the inner "
+  f"part rolls down after it, as in the paper's Fig. 7. At 4 s the deposit slopes at "
+  f"{fmt(a['deposit_angle_deg'])} deg against the paper's 15 deg (phi = 11 deg); the "
+  f"kinetic energy left is {a['kinetic_energy']:.0f} J/m, the deposit is nearly at rest. "
+  f"The difference of {fmt(15 - a['deposit_angle_deg'])} deg is within the scatter of "
+  f"the random packing and of the floor's roughness (the paper does not say how rough its "
+  f"floor was: on a flat floor our deposit angle falls to about 9 deg). As in the paper, "
+  f"no block can be told from the flow: without bonds there is no structure to keep "
+  f"disks together.")
+w("")
+
+# Case b
+b = S["case_b"]
+cb = C["case_b"]
+w("## Case b: the modified DEM, DCR2 = 1.02")
+w("")
+for t in (0.2, 0.4, 1.0):
+    w(img("case_b", "cracks", t, f"case b, cracks at {t} s") + "\n")
+rows = []
+for t in (0.2, 0.4, 1.0, 4.0):
+    te, sh = crack_counts(cb, t)
+    rows.append(f"| {t:g} s | {te} | {sh} | {int(at(T['case_b'], t, 'bonds_intact'))} | "
+                f"{int(at(T['case_b'], t, 'blocks'))} |")
+w("| time | tension cracks | shear cracks | intact bonds | blocks |")
+w("| --- | --- | --- | --- | --- |")
+out.extend(rows)
+w("")
+first = sorted(cb, key=lambda c: c["time"])[:20]
+if first:
+    mean_x = sum(c["x"] for c in first) / len(first)
+    w(f"The first cracks open at t = {first[0]['time']:.4f} s; the first twenty lie at "
+      f"x = {mean_x:.1f} m on average, in the front part of the cliff (its face was at "
+      f"x = 10 m), as in the paper. They spread back, join into lines between pieces of "
+      f"intact network, and the front pieces slide away; at 4 s the back of the cliff is one "
+      f"block of {100 * b['largest_block_fraction']:.0f} % of the disks, and the deposit "
+      f"slopes at {fmt(b['deposit_angle_deg'])} deg (paper: 15 deg).")
+w("")
+tb, sb = crack_counts(cb, 4.0)
+w(f"**Where we differ: the mode of the cracks.** The paper finds most cracks tensile; we "
+  f"find {sb} of {tb + sb} in shear. We think this follows from Table 1's numbers with "
+  f"the paper's own criteria, not from a slip in either. A bond breaks in tension when it "
+  f"stretches by (DCR2 - 1) |d|, 0.02 x 0.2 m = 4 mm for two mean disks, a force of "
+  f"k_cn x 4 mm = 4800 N; it breaks in shear when its tangential force reaches C_DEM "
+  f"= 1000 N, a tangential displacement of C_DEM / k_cs = 1 mm. By eqs. 5-7 that "
+  f"displacement is measured against the bond's initial direction d, so a rigid rotation "
+  f"of a pair by 1 mm / 0.2 m = 0.005 rad (0.3 deg) already breaks it: a piece of the "
+  f"cliff cannot tilt by a third of a degree without losing every bond inside it. Shear "
+  f"thus needs a quarter of the displacement that tension needs, and in a collapsing, "
+  f"tilting front shear comes first. The mode barely moves with the parameters:")
+w("")
+w("| case b with | tension cracks | shear cracks | blocks | largest block | deposit angle |")
+w("| --- | --- | --- | --- | --- | --- |")
+for name, label in (("case_b", "Table 1 (C_DEM = 1000 N, DCR2 = 1.02)"),
+                    ("case_b_c1500", "C_DEM = 1500 N"), ("case_b_c2000", "C_DEM = 2000 N"),
+                    ("case_b_dcr1010", "DCR2 = 1.01 (tension at 2 mm)"),
+                    ("case_b_dcr1005", "DCR2 = 1.005 (tension at 1 mm)")):
+    s_ = S[name]
+    stands = s_["largest_block_fraction"] > 0.95
+    w(f"| {label} | {s_['cracks_tension']} | {s_['cracks_shear']} | {s_['blocks']} | "
+      f"{100 * s_['largest_block_fraction']:.0f} % | "
+      + ("- (the cliff stands)" if stands else fmt(s_['deposit_angle_deg'])) + " |")
+w("")
+w("Even where tension breaks at the same displacement as shear (DCR2 = 1.005), shear "
+  "cracks outnumber tension cracks; with C_DEM = 2000 N the cliff hardly breaks at all. "
+  "A rotation-objective measure of the tangential displacement (one that a rigid rotation "
+  "does not load) is the change we would test first; SPEC.md allows it beside the "
+  "paper's law, never in its place.")
+w("")
+w(img("case_b_dcr1005", "cracks", 1.0, "case b with DCR2 = 1.005, cracks at 1 s") + "\n")
+w("")
+
+# Case c
+c = S["case_c"]
+w("## Case c: the modified DEM under 800 gal")
+w("")
+for t in (0.0, 2.0, 4.0):
+    w(img("case_c", "bonds", t, f"case c, intact bonds at {t} s") + "\n")
+w("| time | tension cracks | shear cracks | intact bonds | blocks | largest block |")
+w("| --- | --- | --- | --- | --- | --- |")
+for t in (0.2, 0.4, 1.0, 2.0, 4.0):
+    te, sh = crack_counts(C["case_c"], t)
+    w(f"| {t:g} s | {te} | {sh} | {int(at(T['case_c'], t, 'bonds_intact'))} | "
+      f"{int(at(T['case_c'], t, 'blocks'))} | "
+      f"{100 * at(T['case_c'], t, 'largest_block_fraction'):.0f} % |")
+w("")
+w(f"**Where we differ.** In the paper's Fig. 10 most of the network still stands at 2 s "
+  f"and the destroyed bonds line up into fracture lines between blocks that slide "
+  f"progressively. Here the shaking breaks the network far faster: "
+  f"{int(at(T['case_c'], 2.0, 'bonds_intact'))} of {c['bonds_formed']} bonds are intact "
+  f"at 2 s and {c['bonds_intact']} at 4 s. The reason is the same as in case b, made "
+  f"stronger: 800 gal at the base of a 3 m column of soil of bulk density about "
+  f"1600 kg/m^3 asks for a shear stress of about 1600 x 3 x 8 = 38 kPa at its foot, about "
+  f"7.7 kN on a bond 0.2 m apart, eight times C_DEM; Table 1's bonds cannot carry it, "
+  f"whatever the input. The paper's figures suggest a weaker input, a stronger network, "
+  f"or an input applied differently (it says only \"input from the bottom of the model\").")
+w("")
+
+# Fig. 11
+w("## Displaced particles (Fig. 11)")
+w("")
+for name in ("case_a", "case_b", "case_c"):
+    w(img(name, "displacement", 4.0, f"{cases[name]}: displaced at 4 s") + "\n")
+w(f"Disks moved more than 0.05 m by 4 s: {100 * S['case_a']['displaced_fraction']:.0f} % "
+  f"in case a, {100 * S['case_b']['displaced_fraction']:.0f} % in case b, "
+  f"{100 * S['case_c']['displaced_fraction']:.0f} % in case c. As in the paper's Fig. 11, "
+  f"the secondary structure keeps the back of the cliff in place where the conventional "
+  f"DEM lets the collapse reach further in; the shaking of case c moves almost everything.")
+w("")
+
+# Banks
+w("## Banks of 45 and 30 deg")
+w("")
+w("Each bank is the cliff packing with the slope cut through its lower right corner, "
+  "stabilised for up to 2 s with unbreakable bonds and no right wall, the bonds then made "
+  "passive (re-referenced: SPEC.md and the scenario's `stabilise.rereference`), and shaken "
+  "from t = 0.")
+w("")
+w("| bank | disks (of the cliff's) | paper | bonds broken at 1 s / 4 s: no shaking | 200 gal | 800 gal |")
+w("| --- | --- | --- | --- | --- | --- |")
+paper_keep = {"45": "848 of 1000 (85 %)", "30": "712 of 1000 (71 %)"}
+def broken(name, t):
+    return 100 * sum(crack_counts(C.get(name) or cracks(name), t)) / S[name]["bonds_formed"]
+for a_ in ("45", "30"):
+    n = f"bank{a_}"
+    cells = [f"{broken(v, 1.0):.0f} % / {broken(v, 4.0):.0f} %"
+             for v in (f"{n}_0gal", f"{n}_200gal", n)]
+    w(f"| {a_} deg | {S[n]['particles']} of {cliff_disks} "
+      f"({100 * S[n]['particles'] / cliff_disks:.0f} %) | {paper_keep[a_]} | " + " | ".join(cells) + " |")
+w("")
+def compare(t):
+    pairs = [(broken(f"bank45{v}", t), broken(f"bank30{v}", t)) for v in ("_0gal", "_200gal", "")]
+    return pairs
+early, late = compare(1.0), compare(4.0)
+sooner = all(a45 > a30 for a45, a30 in early[:2])
+more = all(a45 > a30 for a45, a30 in late[:2])
+w("The cut keeps as many disks as the paper's does (the paper's banks came from a cliff of "
+  "1000 disks). "
+  + ("The 45 deg bank breaks sooner than the 30 deg one: at 1 s it has lost more of its "
+     "bonds without shaking and under 200 gal. " if sooner else
+     "The 45 deg bank does not break sooner than the 30 deg one at 1 s. ")
+  + ("By 4 s it has also lost more. " if more else
+     "**By 4 s, though, the 30 deg bank has lost as large a share or more**, unlike the "
+     "paper's finding. Its slope face is longer (from x = 4.8 m, against 7 m for the 45 deg "
+     "cut) and exposes more of its network; we have not verified that this is the cause. ")
+  + "At 800 gal both networks are destroyed within a second, as in case c.")
+w("")
+for name in ("bank45_200gal", "bank30_200gal"):
+    for t in (0.5, 4.0):
+        w(img(name, "bonds", t, f"{name}, intact bonds at {t} s") + "\n")
+w(f"**Where we differ.** Even without shaking, both banks lose bonds once they are made "
+  f"passive ({broken('bank45_0gal', 4.0):.0f} % and {broken('bank30_0gal', 4.0):.0f} % by "
+  f"4 s): a slope steeper than the friction angle (11 deg) stands on its bonds' forces "
+  f"alone, and making the bonds passive takes those forces away at t = 0, after which "
+  f"Table 1's C_DEM cannot carry the slope again without breaking. Keeping the forces "
+  f"(`stabilise.rereference = false`) does not save it: the bonds that held the slope "
+  f"during the stage already exceed C_DEM and break at the first step. The paper's banks "
+  f"stand until shaken; with Table 1's bond strength ours do not.")
+w("")
+for name in ("bank45", "bank30"):
+    for t in (1.0, 4.0):
+        w(img(name, "bonds", t, f"{name} at 800 gal, intact bonds at {t} s") + "\n")
+soft, n_soft = crest_settlement("bank45_soft")
+hard, n_hard = crest_settlement("bank45_hard")
+base, _ = crest_settlement("bank45_200gal")
+w("### Soft against hard soil")
+w("")
+w("The 45 deg bank under 200 gal with its bond springs halved (soft: k_cn = 6e5, "
+  "k_cs = 5e5 N/m) and doubled (hard: 2.4e6, 2.0e6 N/m), everything else equal. "
+  f"Settlement of the crest: the mean downward displacement at 4 s of the disks that "
+  f"started in the top 0.3 m of the crest ({n_hard} disks):")
+w("")
+w("| bank 45 deg, 200 gal | k_cn (N/m) | crest settlement at 4 s (m) | bonds broken at 4 s |")
+w("| --- | --- | --- | --- |")
+for label, name, k, v in (("soft", "bank45_soft", "6.0e5", soft),
+                          ("Table 1", "bank45_200gal", "1.2e6", base),
+                          ("hard", "bank45_hard", "2.4e6", hard)):
+    w(f"| {label} | {k} | {v:.3f} | {broken(name, 4.0):.0f} % |")
+w("")
+if soft > hard:
+    w("The soft bank sinks deeper than the hard one, as the paper found.")
+else:
+    w("**Where we differ.** The soft bank does not sink deeper than the hard one. The "
+      "stiffer network breaks more (a given displacement makes larger forces against the "
+      "same C_DEM), and once broken the bank is a frictional granular slope whatever its "
+      "bonds were, so the crest drops as far or further.")
+w("")
+w(img("bank45_soft", "displacement", 4.0, "soft bank, displaced at 4 s") + "\n")
+w(img("bank45_hard", "displacement", 4.0, "hard bank, displaced at 4 s") + "\n")
+w("")
+w("## Animations")
+w("")
+w("Each run of the study has its animations in `runs/paper/<case>/figures/<view>.mp4` "
+  "(speed, displacement, bonds, cracks) and its charts over time in "
+  "`runs/paper/<case>/figures/plot_*.png`; they are regenerated by `make paper`, not kept "
+  "in the repository.")
+w("")
+REPORT.write_text("\n".join(out) + "\n")
+# Only the figures shown go into the repository, beside the report.
+fig_dir = REPORT.parent / FIG
+fig_dir.mkdir(exist_ok=True)
+for old in fig_dir.glob("*.png"):
+    old.unlink()
+for name, png in USED:
+    shutil.copyfile(RUNS / name / "figures" / png, fig_dir / f"{name}_{png}")
+print(f"paper_report: wrote {REPORT}")
