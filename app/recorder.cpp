@@ -5,6 +5,8 @@
 #include "io/checkpoint.hpp"
 #include "io/network_vtk.hpp"
 #include "io/vtk_writer.hpp"
+#include "render/frame.hpp"
+#include "render_command.hpp"
 #include "scenario/builder.hpp"
 
 #include <charconv>
@@ -50,6 +52,15 @@ Recorder::Recorder(fs::path dir, const Scenario &s, std::vector<std::size_t> pro
     timeseries_ = "time,kinetic_energy,contacts,max_speed,runout,lost,bonds_intact,"
                   "cracks_tension,cracks_shear,blocks,largest_block_fraction,displaced_fraction\n";
     probes_csv_ = "time,probe,id,x,z,vx,vz,ax,az\n";
+    std::string_view rest = s.output.render;
+    while (!rest.empty()) {
+        const auto comma = rest.find(',');
+        if (const auto v = view_from_name(rest.substr(0, comma)))
+            render_views_.push_back(static_cast<int>(*v));
+        rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+    }
+    if (!render_views_.empty())
+        fs::create_directories(dir_ / "figures");
 }
 
 BlockStats Recorder::blocks(const World &w) const {
@@ -58,6 +69,13 @@ BlockStats Recorder::blocks(const World &w) const {
 }
 
 void Recorder::start(const World &w) {
+    // The pictures' extent: the box and the floor beyond it, up to above the initial top;
+    // their speed scale: the speed of a free fall from that top, sqrt(2 g H).
+    double top = 0.0;
+    for (std::size_t i = 0; i < w.particles.size(); ++i)
+        top = std::max(top, w.particles.z[i] + w.particles.r[i]);
+    render_zmax_ = top + 0.5;
+    render_speed_max_ = nice_ceil(std::sqrt(2.0 * s_.run.gravity * std::max(top, 0.1)));
     if (frame_every_)
         write_frame(w);
     if (row_every_)
@@ -89,6 +107,21 @@ void Recorder::after_step(const World &w) {
 
 void Recorder::write_frame(const World &w) {
     const double t = w.time();
+    if (!render_views_.empty()) {
+        const RenderFrame frame = frame_from_world(w, cracks_);
+        const RenderScene scene = scene_from(s_, s_.name);
+        RenderOptions opt;
+        opt.extent = {-0.5, s_.packing.width + s_.box.floor_length + 0.5, -0.3, render_zmax_};
+        opt.speed_max = render_speed_max_;
+        opt.threshold = s_.output.displaced_threshold;
+        for (const int v : render_views_) {
+            const View view = static_cast<View>(v);
+            char name[96];
+            std::snprintf(name, sizeof name, "figures/%s_t%.2f.png",
+                          std::string(view_name(view)).c_str(), t);
+            render_view(frame, view, scene, opt, dir_ / name);
+        }
+    }
     VtpBuilder b = particles_vtp_builder(w.particles, t);
     if (w.bonds().formed()) {
         const BlockStats st = blocks(w);
@@ -186,6 +219,8 @@ std::string Recorder::save_state() const {
     }
     w.put_string(timeseries_);
     w.put_string(probes_csv_);
+    w.put(render_zmax_);
+    w.put(render_speed_max_);
     return w.bytes();
 }
 
@@ -210,6 +245,8 @@ void Recorder::restore_state(const std::string &bytes) {
     }
     timeseries_ = r.get_string();
     probes_csv_ = r.get_string();
+    render_zmax_ = r.get<double>();
+    render_speed_max_ = r.get<double>();
     if (!r.at_end())
         r.fail("recorder data after the end");
 }

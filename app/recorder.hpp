@@ -48,6 +48,10 @@ private:
     double floor_level_ = 0.0;
     std::vector<std::pair<double, std::string>> particle_frames_, bond_frames_, crack_frames_;
     std::vector<CrackEvent> cracks_;
+    // Pictures while the run goes (output.render): the views, and the fixed extent and
+    // colour scale chosen at the start so that every picture of the run compares.
+    std::vector<int> render_views_;
+    double render_zmax_ = 0.0, render_speed_max_ = 0.0;
     std::string timeseries_, probes_csv_;
 };
 

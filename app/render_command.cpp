@@ -83,22 +83,6 @@ std::vector<View> parse_views(const std::vector<std::string> &given) {
     return out;
 }
 
-RenderScene scene_from(const Scenario &s, const std::string &name) {
-    RenderScene scene;
-    scene.case_name = name;
-    scene.box_width = s.packing.width;
-    scene.floor_length = s.box.floor_length;
-    scene.floor_level = 0.0; // the bottom wall; a rough floor's grains are disks in the frames
-    scene.floor = s.box.bottom;
-    scene.left_wall = s.box.left;
-    scene.right_wall = s.box.right;
-    if (s.box.remove == "left")
-        scene.left_removed_at = s.box.remove_at;
-    else if (s.box.remove == "right")
-        scene.right_removed_at = s.box.remove_at;
-    return scene;
-}
-
 // The indices of the frames nearest to each time (in order, without repeats).
 std::vector<std::size_t> pick_frames(const std::vector<RenderFrame> &frames,
                                      const std::vector<double> &times) {
@@ -282,6 +266,22 @@ CLI::App *add_render_command(CLI::App &cli, int &exit_code) {
     cmd->add_flag("-q,--quiet", opt->quiet, "Print nothing but errors");
     cmd->callback([opt, &exit_code] { exit_code = render_command(*opt); });
     return cmd;
+}
+
+RenderScene scene_from(const Scenario &s, const std::string &name) {
+    RenderScene scene;
+    scene.case_name = name;
+    scene.box_width = s.packing.width;
+    scene.floor_length = s.box.floor_length;
+    scene.floor_level = 0.0; // the bottom wall; a rough floor's grains are disks in the frames
+    scene.floor = s.box.bottom;
+    scene.left_wall = s.box.left;
+    scene.right_wall = s.box.right;
+    if (s.box.remove == "left")
+        scene.left_removed_at = s.box.remove_at;
+    else if (s.box.remove == "right")
+        scene.right_removed_at = s.box.remove_at;
+    return scene;
 }
 
 } // namespace mdem::app

@@ -5,6 +5,11 @@
 // file parses, checks, picks the frames and names the files.
 #pragma once
 
+#include "render/renderer.hpp"
+#include "scenario/scenario.hpp"
+
+#include <string>
+
 namespace CLI {
 class App;
 }
@@ -15,5 +20,8 @@ namespace mdem::app {
 // stores the exit code in exit_code, which must outlive the parse: 0 done; 1 failed while
 // writing (or ffmpeg missing or failing); 2 bad input (nothing written).
 CLI::App *add_render_command(CLI::App &cli, int &exit_code);
+
+// The box of a scenario as the pictures draw it: walls, floor, removal times.
+RenderScene scene_from(const Scenario &s, const std::string &name);
 
 } // namespace mdem::app

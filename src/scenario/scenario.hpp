@@ -112,6 +112,9 @@ struct OutputSpec {
     bool final_csv = true;
     std::int64_t block_min_size = 10;  // disks: smaller pieces are not counted as blocks
     double displaced_threshold = 0.05; // m: a disk farther than this from its start has moved
+    // Views rendered to PNG at every snapshot while the run goes (comma-separated: speed,
+    // displacement, bonds, cracks); empty: none (mdem render makes them afterwards).
+    std::string render;
     double checkpoint_every = 1.0; // s of simulated time between checkpoints; 0: only at the end
 };
 

@@ -120,6 +120,7 @@ struct Rule {
     std::optional<Bound> lo, hi;
     std::vector<std::string_view> choices; // empty: any string
     bool path = false;                     // a file path, resolved against the scenario's folder
+    bool list = false;                     // a comma-separated list of choices (possibly empty)
 };
 
 Rule any() {
@@ -142,6 +143,9 @@ Rule one_of(std::initializer_list<std::string_view> words) {
 }
 Rule file_path() {
     return Rule{std::nullopt, std::nullopt, {}, true};
+}
+Rule list_of(std::initializer_list<std::string_view> words) {
+    return Rule{std::nullopt, std::nullopt, words, false, true};
 }
 
 // A key's value inside its Root: the Scenario, or one entry of an array of tables.
@@ -246,6 +250,7 @@ const std::vector<KeyDesc> &keys() {
         MDEM_KEY(output.block_min_size, "disks", ge(1)),
         MDEM_KEY(output.checkpoint_every, "s", ge(0)),
         MDEM_KEY(output.displaced_threshold, "m", gt(0)),
+        MDEM_KEY(output.render, "", list_of({"speed", "displacement", "bonds", "cracks"})),
     };
     return table;
 }
@@ -579,13 +584,28 @@ std::optional<std::string> check(const Rule &, bool) {
     return std::nullopt;
 }
 std::optional<std::string> check(const Rule &rule, const std::string &v) {
-    if (rule.choices.empty() ||
-        std::find(rule.choices.begin(), rule.choices.end(), v) != rule.choices.end()) {
-        return std::nullopt;
-    }
+    const auto allowed_word = [&](std::string_view w) {
+        return rule.choices.empty() ||
+               std::find(rule.choices.begin(), rule.choices.end(), w) != rule.choices.end();
+    };
     std::string allowed;
     for (const auto &c : rule.choices) {
         allowed += (allowed.empty() ? "" : ", ") + toml_string(c);
+    }
+    if (rule.list) {
+        std::string_view rest = v;
+        while (!rest.empty()) {
+            const auto comma = rest.find(',');
+            const std::string_view word = rest.substr(0, comma);
+            if (!allowed_word(word))
+                return "must be a comma-separated list of " + allowed + " (got " +
+                       toml_string(std::string(word)) + " in " + toml_string(v) + ")";
+            rest = comma == std::string_view::npos ? std::string_view{} : rest.substr(comma + 1);
+        }
+        return std::nullopt;
+    }
+    if (allowed_word(v)) {
+        return std::nullopt;
     }
     return "must be one of " + allowed + " (got " + toml_string(v) + ")";
 }
@@ -827,6 +847,17 @@ private:
                      return std::nullopt;
                  }
                  return std::string("is required when packing.method = \"file\"");
+             }},
+            {"output.render",
+             {"output.render", "bonds.enabled"},
+             [](const Scenario &s) -> std::optional<std::string> {
+                 const std::string &r = s.output.render;
+                 const bool wants_bonds = (',' + r + ',').find(",bonds,") != std::string::npos ||
+                                          (',' + r + ',').find(",cracks,") != std::string::npos;
+                 if (!wants_bonds || s.bonds.enabled) {
+                     return std::nullopt;
+                 }
+                 return std::string("the bonds and cracks views need bonds.enabled = true");
              }},
         };
         return list;
