@@ -59,7 +59,15 @@ bonds)
     printf '[bonds]\nenabled = true\n[[probe]]\nid = 3\nevery = 10\n[[probe]]\nx = 0.7\nz = 0.3\n' \
         >"$work/bonds_extra.toml"
     cat "$src/tests/cli/data/tiny.toml" "$work/bonds_extra.toml" >"$work/bonded.toml"
-    "$mdem" run "$work/bonded.toml" -o "$work/b" -q || fail "bonded run failed"
+    "$mdem" run "$work/bonded.toml" -o "$work/b" -q --set output.render=speed,cracks \
+        || fail "bonded run failed"
+    # Pictures as the run goes: one per view and snapshot, valid PNGs.
+    for t in 0.00 0.10 0.20; do
+        for v in speed cracks; do
+            head -c 8 "$work/b/figures/${v}_t$t.png" | od -An -tx1 | grep -q "89 50 4e 47" \
+                || fail "no PNG ${v}_t$t.png while running"
+        done
+    done
     for f in cracks.csv probes.csv bonds.pvd cracks.pvd; do
         [ -s "$work/b/$f" ] || fail "missing $f"
     done
