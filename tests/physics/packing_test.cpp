@@ -93,3 +93,31 @@ TEST(Packing, SquareAndHexLatticesHaveTheirSpacing) {
 
 } // namespace
 } // namespace mdem
+
+namespace mdem {
+namespace {
+
+// The banks: a slope cut through the lower right corner keeps the disks under it. For a
+// packing of uniform density the kept share is the kept area, 1 - H / (2 W tan(alpha)),
+// up to a strip one disk wide along the slope (length H / sin(alpha)).
+TEST(Cut, BanksKeepTheShareOfTheCliffUnderTheirSlope) {
+    Scenario s;
+    s.packing.method = "file";
+    s.packing.file = std::string(MDEM_SOURCE_DIR) + "/examples/cliff_packing.csv";
+    s.box.floor = "rough";
+    const Assembly cliff = make_assembly(s);
+    const double w = 10.0, h = 3.0;
+    for (const double angle : {45.0, 30.0}) {
+        s.cut.angle_deg = angle;
+        const BuiltWorld b = build_world(s, cliff);
+        const double kept = static_cast<double>(b.world.particles.mobile_count()) /
+                            static_cast<double>(cliff.size());
+        const double t = std::tan(angle * std::numbers::pi / 180.0);
+        const double expected = 1.0 - h / (2.0 * w * t);
+        const double strip = 2.0 * 0.1 * (h / std::sin(angle * std::numbers::pi / 180.0)) / (w * h);
+        EXPECT_NEAR(kept, expected, strip) << angle;
+    }
+}
+
+} // namespace
+} // namespace mdem
