@@ -3,7 +3,8 @@
 file(GLOB MDEM_CORE_SOURCES CONFIGURE_DEPENDS core/*.cpp)
 add_library(mdem_core STATIC ${MDEM_CORE_SOURCES})
 target_include_directories(mdem_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(mdem_core PRIVATE mdem_warnings)
+find_package(OpenMP REQUIRED)
+target_link_libraries(mdem_core PUBLIC OpenMP::OpenMP_CXX PRIVATE mdem_warnings)
 
 file(GLOB MDEM_ANALYSIS_SOURCES CONFIGURE_DEPENDS analysis/*.cpp)
 add_library(mdem_analysis STATIC ${MDEM_ANALYSIS_SOURCES})

@@ -1,5 +1,7 @@
 #include "core/bond_network.hpp"
 
+#include "core/threads.hpp"
+
 #include <algorithm>
 #include <numbers>
 
@@ -31,9 +33,9 @@ std::size_t BondNetwork::form(const ParticleStore &p, const BondLaw &law) {
             continue;
         bonds_.push_back({c.i, c.j, dx, dz, len});
     }
-    broken_.assign(bonds_.size(), 0);
     formed_ = true;
     formed_count_ = bonds_.size();
+    build_incidence(p.size());
     tension_ = shear_ = 0;
     return bonds_.size();
 }
@@ -46,37 +48,83 @@ void BondNetwork::rereference(const ParticleStore &p) {
     }
 }
 
+// Two passes, as for the contacts: each bond's force and break check into its own slot, in
+// parallel; then each disk sums the forces of its intact bonds in bond order. The events
+// and the removal of broken bonds are done after, in bond order, so that nothing depends
+// on the number of threads.
 void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
                           std::vector<CrackEvent> &events) {
-    bool any_broken = false;
-    for (std::size_t k = 0; k < bonds_.size(); ++k) {
+    const auto nb = static_cast<std::ptrdiff_t>(bonds_.size());
+    fx_.resize(bonds_.size());
+    fz_.resize(bonds_.size());
+    broken_.resize(bonds_.size());
+    if (!incidence_.built_for(p.size()))
+        build_incidence(p.size());
+    int any_broken = 0;
+#pragma omp parallel for schedule(static) reduction(| : any_broken) if (parallel_worth(nb))
+    for (std::ptrdiff_t kk = 0; kk < nb; ++kk) {
+        const auto k = static_cast<std::size_t>(kk);
         const Bond &b = bonds_[k];
         const double bx = p.x[b.j] - p.x[b.i]; // eq. 4
         const double bz = p.z[b.j] - p.z[b.i];
         const BondLaw::Result f = law_.evaluate(bx, bz, b.dx, b.dz, b.dlen);
-        if (breakable && f.broken != BreakMode::none) {
-            broken_[k] = 1;
-            any_broken = true;
-            const double blen = std::sqrt(bx * bx + bz * bz);
-            events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
-                              0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, f.broken});
-            (f.broken == BreakMode::tension ? tension_ : shear_) += 1;
+        fx_[k] = f.fx;
+        fz_[k] = f.fz;
+        const bool breaks = breakable && f.broken != BreakMode::none;
+        broken_[k] = breaks ? static_cast<std::uint8_t>(f.broken) : 0;
+        any_broken |= breaks ? 1 : 0;
+    }
+    const auto n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static) if (parallel_worth(n))
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        const std::uint32_t first = incidence_.begin(i), last = incidence_.end(i);
+        if (first == last)
             continue;
+        double fx = p.fx[i], fz = p.fz[i];
+        for (std::uint32_t e = first; e < last; ++e) {
+            const std::uint32_t code = incidence_.entry(e);
+            const std::uint32_t k = code >> 1;
+            if (broken_[k])
+                continue; // a broken bond exerts no force in the step it breaks
+            if (code & 1U) {
+                fx -= fx_[k];
+                fz -= fz_[k];
+            } else {
+                fx += fx_[k];
+                fz += fz_[k];
+            }
         }
-        p.fx[b.i] += f.fx;
-        p.fz[b.i] += f.fz;
-        p.fx[b.j] -= f.fx;
-        p.fz[b.j] -= f.fz;
+        p.fx[i] = fx;
+        p.fz[i] = fz;
     }
     if (!any_broken)
         return;
-    // Stage boundary: drop the broken bonds, keeping the order of the rest.
+    // Stage boundary: record the breaks and drop the broken bonds, keeping the order of the
+    // rest.
     std::size_t w = 0;
-    for (std::size_t k = 0; k < bonds_.size(); ++k)
-        if (!broken_[k])
-            bonds_[w++] = bonds_[k];
+    for (std::size_t k = 0; k < bonds_.size(); ++k) {
+        const Bond &b = bonds_[k];
+        if (!broken_[k]) {
+            bonds_[w++] = b;
+            continue;
+        }
+        const auto mode = static_cast<BreakMode>(broken_[k]);
+        const double bx = p.x[b.j] - p.x[b.i];
+        const double bz = p.z[b.j] - p.z[b.i];
+        const double blen = std::sqrt(bx * bx + bz * bz);
+        events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
+                          0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, mode});
+        (mode == BreakMode::tension ? tension_ : shear_) += 1;
+    }
     bonds_.resize(w);
-    broken_.assign(w, 0);
+    build_incidence(p.size());
+}
+
+void BondNetwork::build_incidence(std::size_t n) {
+    incidence_.build(
+        n, bonds_.size(), [&](std::size_t k) { return bonds_[k].i; },
+        [&](std::size_t k) { return bonds_[k].j; });
 }
 
 void BondNetwork::restore(std::vector<Bond> bonds, const BondLaw &law, std::size_t formed_count,
@@ -86,7 +134,7 @@ void BondNetwork::restore(std::vector<Bond> bonds, const BondLaw &law, std::size
     std::sort(bonds_.begin(), bonds_.end(),
               [](const Bond &a, const Bond &b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
     law_ = law;
-    broken_.assign(bonds_.size(), 0);
+    incidence_ = Incidence{}; // rebuilt for the disks at the next compute
     formed_ = true;
     formed_count_ = formed_count;
     tension_ = tension;

@@ -5,6 +5,7 @@
 // force pass and removed by compact() at the end of the stage, never mid-loop.
 #pragma once
 
+#include "core/incidence.hpp"
 #include "core/pair_search.hpp"
 #include "core/particle_store.hpp"
 
@@ -98,9 +99,14 @@ public:
                  std::size_t tension, std::size_t shear);
 
 private:
+    void build_incidence(std::size_t n);
+
     BondLaw law_;
     std::vector<Bond> bonds_;
+    // Each bond's force this step and its break (a BreakMode, 0 when intact).
+    std::vector<double> fx_, fz_;
     std::vector<std::uint8_t> broken_;
+    Incidence incidence_;
     std::vector<IndexPair> candidates_;
     PairSearch search_;
     bool formed_ = false;

@@ -1,5 +1,7 @@
 #include "core/neighbour_list.hpp"
 
+#include "core/threads.hpp"
+
 #include <cstddef>
 
 namespace mdem {
@@ -10,15 +12,17 @@ bool NeighbourList::update(const ParticleStore &p) {
         return true;
     }
     const double limit2 = 0.25 * skin_ * skin_;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const double dx = p.x[i] - x_ref_[i];
-        const double dz = p.z[i] - z_ref_[i];
-        if (dx * dx + dz * dz > limit2) {
-            rebuild(p);
-            return true;
-        }
+    const auto n = static_cast<std::ptrdiff_t>(p.size());
+    int moved = 0;
+#pragma omp parallel for schedule(static) reduction(| : moved) if (parallel_worth(n))
+    for (std::ptrdiff_t i = 0; i < n; ++i) {
+        const double dx = p.x[static_cast<std::size_t>(i)] - x_ref_[static_cast<std::size_t>(i)];
+        const double dz = p.z[static_cast<std::size_t>(i)] - z_ref_[static_cast<std::size_t>(i)];
+        moved |= (dx * dx + dz * dz > limit2) ? 1 : 0;
     }
-    return false;
+    if (moved)
+        rebuild(p);
+    return moved != 0;
 }
 
 void NeighbourList::rebuild(const ParticleStore &p) {
@@ -40,6 +44,7 @@ void NeighbourList::rebuild(const ParticleStore &p) {
         if (k < scratch_.size() && scratch_[k].i == f.i && scratch_[k].j == f.j)
             pc.s = scratch_[k].s;
     }
+    build_incidence();
 }
 
 } // namespace mdem

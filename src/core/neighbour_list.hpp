@@ -4,6 +4,7 @@
 // two sorted lists. It is rebuilt when a disk has moved more than half the skin.
 #pragma once
 
+#include "core/incidence.hpp"
 #include "core/pair_search.hpp"
 #include "core/particle_store.hpp"
 
@@ -38,7 +39,10 @@ public:
         pairs_ = std::move(pairs);
         x_ref_ = std::move(x_ref);
         z_ref_ = std::move(z_ref);
+        build_incidence();
     }
+    // The pairs of each disk, rebuilt with the list.
+    const Incidence &incidence() const { return incidence_; }
 
 private:
     double skin_;
@@ -46,7 +50,14 @@ private:
     std::vector<IndexPair> found_;
     PairSearch search_;
     std::vector<double> x_ref_, z_ref_;
+    Incidence incidence_;
     std::uint64_t rebuilds_ = 0;
+
+    void build_incidence() {
+        incidence_.build(
+            x_ref_.size(), pairs_.size(), [&](std::size_t k) { return pairs_[k].i; },
+            [&](std::size_t k) { return pairs_[k].j; });
+    }
 };
 
 } // namespace mdem

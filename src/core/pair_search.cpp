@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstddef>
 
+#include "core/threads.hpp"
+
 namespace mdem {
 
 void PairSearch::find(const ParticleStore &p, double factor, double pad,
@@ -47,9 +49,10 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad,
     for (std::size_t i = 0; i < n; ++i)
         if (p.active[i])
             cell_items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!p.active[i])
-            continue;
+    // Each thread takes a contiguous range of disks and lists their pairs (i, j > i) sorted
+    // by j; the ranges are joined in order, so the list is the same for any thread count.
+    const auto find_for = [&](std::size_t i, std::vector<IndexPair> &into) {
+        const std::size_t first = into.size();
         const std::size_t cx = cell_of_[i] % nx, cz = cell_of_[i] / nx;
         for (std::size_t bz = (cz > 0 ? cz - 1 : 0); bz <= std::min(cz + 1, nz - 1); ++bz) {
             for (std::size_t bx = (cx > 0 ? cx - 1 : 0); bx <= std::min(cx + 1, nx - 1); ++bx) {
@@ -62,14 +65,27 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad,
                     const double dz = p.z[j] - p.z[i];
                     const double reach = factor * (p.r[i] + p.r[j]) + pad;
                     if (dx * dx + dz * dz <= reach * reach)
-                        out.push_back({static_cast<std::uint32_t>(i), j});
+                        into.push_back({static_cast<std::uint32_t>(i), j});
                 }
             }
         }
+        std::sort(into.begin() + static_cast<std::ptrdiff_t>(first), into.end(),
+                  [](const IndexPair &a, const IndexPair &c) { return a.j < c.j; });
+    };
+    const int threads = parallel_worth(n) ? thread_count() : 1;
+    local_.resize(static_cast<std::size_t>(threads));
+#pragma omp parallel num_threads(threads)
+    {
+        const auto t = static_cast<std::size_t>(thread_index());
+        const auto nt = static_cast<std::size_t>(threads);
+        std::vector<IndexPair> &mine = local_[t];
+        mine.clear();
+        for (std::size_t i = t * n / nt; i < (t + 1) * n / nt; ++i)
+            if (p.active[i])
+                find_for(i, mine);
     }
-    std::sort(out.begin(), out.end(), [](const IndexPair &a, const IndexPair &b) {
-        return a.i != b.i ? a.i < b.i : a.j < b.j;
-    });
+    for (const auto &part : local_)
+        out.insert(out.end(), part.begin(), part.end());
 }
 
 } // namespace mdem

@@ -22,6 +22,7 @@ public:
 
 private:
     std::vector<std::uint32_t> cell_start_, cell_items_, fill_, cell_of_;
+    std::vector<std::vector<IndexPair>> local_; // per thread
 };
 
 } // namespace mdem

@@ -1,5 +1,7 @@
 #include "core/world.hpp"
 
+#include "core/threads.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -149,25 +151,36 @@ void World::apply_schedule() {
 
 void World::clear_forces() {
     auto &p = particles;
-    const std::size_t n = p.size();
-    std::fill(p.fx.begin(), p.fx.end(), 0.0);
-    std::fill(p.fz.begin(), p.fz.end(), 0.0);
-    std::fill(p.torque.begin(), p.torque.end(), 0.0);
+    const auto n = static_cast<std::ptrdiff_t>(p.size());
     const double c = def_.viscosity;
-    if (c > 0.0) {
-        for (std::size_t i = 0; i < n; ++i) {
-            p.fx[i] = -c * p.vx[i];
-            p.fz[i] = -c * p.vz[i];
-        }
+#pragma omp parallel for schedule(static) if (parallel_worth(n))
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        p.fx[i] = c > 0.0 ? -c * p.vx[i] : 0.0;
+        p.fz[i] = c > 0.0 ? -c * p.vz[i] : 0.0;
+        p.torque[i] = 0.0;
     }
 }
 
+// Two passes, so that threads never write to the same disk: each pair's force is computed
+// once into the pair's own slot (and its history updated there), then each disk sums the
+// forces of its pairs in pair order (core/incidence.hpp).
 void World::compute_contacts() {
     auto &p = particles;
     const ContactLaw &law = def_.contact;
     const double dt = def_.dt;
-    for (auto &pc : nlist_.pairs()) {
+    auto &pairs = nlist_.pairs();
+    const auto np = static_cast<std::ptrdiff_t>(pairs.size());
+    pair_fx_.resize(pairs.size());
+    pair_fz_.resize(pairs.size());
+    pair_ft_.resize(pairs.size());
+    pair_on_.resize(pairs.size());
+#pragma omp parallel for schedule(static) if (parallel_worth(np))
+    for (std::ptrdiff_t kk = 0; kk < np; ++kk) {
+        const auto k = static_cast<std::size_t>(kk);
+        PairContact &pc = pairs[k];
         const std::uint32_t i = pc.i, j = pc.j;
+        pair_on_[k] = 0;
         if (p.inv_m[i] + p.inv_m[j] == 0.0)
             continue; // two immovable bodies (grains, driven or lost disks): nothing to do
         const double dx = p.x[j] - p.x[i];
@@ -188,14 +201,34 @@ void World::compute_contacts() {
         const double meff = 1.0 / (p.inv_m[i] + p.inv_m[j]);
         const ContactLaw::Force cf = law.evaluate(delta, vn, vt, meff, dt, pc.s);
         // Force on i: -fn n + ft t; on j the opposite. Torques r_i ft and r_j ft.
-        const double fx = -cf.fn * f.nx + cf.ft * f.tx;
-        const double fz = -cf.fn * f.nz + cf.ft * f.tz;
-        p.fx[i] += fx;
-        p.fz[i] += fz;
-        p.fx[j] -= fx;
-        p.fz[j] -= fz;
-        p.torque[i] += p.r[i] * cf.ft;
-        p.torque[j] += p.r[j] * cf.ft;
+        pair_fx_[k] = -cf.fn * f.nx + cf.ft * f.tx;
+        pair_fz_[k] = -cf.fn * f.nz + cf.ft * f.tz;
+        pair_ft_[k] = cf.ft;
+        pair_on_[k] = 1;
+    }
+    const Incidence &inc = nlist_.incidence();
+    const auto n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static) if (parallel_worth(n))
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        double fx = p.fx[i], fz = p.fz[i], tq = p.torque[i];
+        for (std::uint32_t e = inc.begin(i); e < inc.end(i); ++e) {
+            const std::uint32_t code = inc.entry(e);
+            const std::uint32_t k = code >> 1;
+            if (!pair_on_[k])
+                continue;
+            if (code & 1U) {
+                fx -= pair_fx_[k];
+                fz -= pair_fz_[k];
+            } else {
+                fx += pair_fx_[k];
+                fz += pair_fz_[k];
+            }
+            tq += p.r[i] * pair_ft_[k];
+        }
+        p.fx[i] = fx;
+        p.fz[i] = fz;
+        p.torque[i] = tq;
     }
 }
 
@@ -214,7 +247,9 @@ void World::compute_walls() {
             continue;
         }
         auto &hist = wall_s_[w];
-        for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static) if (parallel_worth(static_cast <std::ptrdiff_t>(n)))
+        for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
             if (p.fixed[i] || p.driven[i])
                 continue;
             // n points from the disk centre towards the wall.
@@ -269,7 +304,9 @@ void World::integrate() {
     // The inertial input: the frame of the base, with the body force -m a(t).
     const double gx = def_.gx - (def_.shaking_input == ShakingInput::inertial ? base_a_ : 0.0);
     const double gz = def_.gz;
-    for (std::size_t i = 0; i < n; ++i) {
+#pragma omp parallel for schedule(static) if (parallel_worth(static_cast <std::ptrdiff_t>(n)))
+    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
         if (p.fixed[i] || p.driven[i])
             continue;
         p.vx[i] += dt * (p.fx[i] * p.inv_m[i] + gx);

@@ -155,6 +155,10 @@ private:
 
     WorldDef def_;
     NeighbourList nlist_;
+    // Each pair's force of the current step (N) and whether it touches: the first pass of
+    // compute_contacts writes them, the second sums them per disk.
+    std::vector<double> pair_fx_, pair_fz_, pair_ft_;
+    std::vector<std::uint8_t> pair_on_;
     BondNetwork bonds_;
     std::vector<CrackEvent> events_;
     std::array<bool, wall_count> wall_on_{};

@@ -1,0 +1,42 @@
+// Incidence lists the pairs (contacts or bonds) each disk takes part in, as a compressed
+// sparse row table: for disk i, entries start[i] .. start[i+1] - 1, each 2 k + s for pair k
+// with s = 0 when i is the pair's first disk, 1 when its second, in increasing k. Summing a
+// disk's pair forces in this order gives the same sum whatever the number of threads, and
+// the same as a serial loop over the pairs that adds to both disks.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace mdem {
+
+class Incidence {
+public:
+    // Builds the table for n disks from `count` pairs whose disks are first(k), second(k).
+    template <class First, class Second>
+    void build(std::size_t n, std::size_t count, First first, Second second) {
+        start_.assign(n + 1, 0);
+        for (std::size_t k = 0; k < count; ++k) {
+            ++start_[first(k) + 1];
+            ++start_[second(k) + 1];
+        }
+        for (std::size_t i = 0; i < n; ++i)
+            start_[i + 1] += start_[i];
+        fill_.assign(start_.begin(), start_.end() - 1);
+        entry_.resize(2 * count);
+        for (std::size_t k = 0; k < count; ++k) {
+            entry_[fill_[first(k)]++] = static_cast<std::uint32_t>(2 * k);
+            entry_[fill_[second(k)]++] = static_cast<std::uint32_t>(2 * k + 1);
+        }
+    }
+    std::uint32_t begin(std::size_t i) const { return start_[i]; }
+    std::uint32_t end(std::size_t i) const { return start_[i + 1]; }
+    std::uint32_t entry(std::uint32_t e) const { return entry_[e]; }
+    bool built_for(std::size_t n) const { return start_.size() == n + 1; }
+
+private:
+    std::vector<std::uint32_t> start_, fill_, entry_;
+};
+
+} // namespace mdem

@@ -1,0 +1,33 @@
+// The number of threads the core's loops use (OpenMP when built with it; one otherwise).
+// Every parallel loop of the core gives the same result bit for bit whatever the count:
+// forces are summed per disk in a fixed order (core/incidence.hpp), lists are joined in
+// the order of contiguous ranges.
+#pragma once
+
+#if defined(_OPENMP)
+#include <omp.h>
+#endif
+
+namespace mdem {
+
+// Sets the number of threads for the following steps; n <= 0 restores the default (the
+// cores of the machine, or OMP_NUM_THREADS).
+void set_thread_count(int n);
+int thread_count();
+
+// Whether a loop of `items` iterations is worth threads: below a few thousand, starting and
+// joining the threads costs more than the loop (the paper's cliff has 780 disks). Serial or
+// parallel, a loop gives the same result.
+template <class N> constexpr bool parallel_worth(N items) {
+    return items >= N{4096};
+}
+
+inline int thread_index() {
+#if defined(_OPENMP)
+    return omp_get_thread_num();
+#else
+    return 0;
+#endif
+}
+
+} // namespace mdem

@@ -1,0 +1,68 @@
+// Determinism: the same scenario gives bit-identical states whatever the number of threads
+// and run after run. The scene is large enough (about 10 000 disks) for every parallel loop
+// of the core to run threaded, with contacts, bonds breaking, walls and base shaking.
+#include "core/threads.hpp"
+#include "scenario/builder.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstring>
+#include <vector>
+
+namespace mdem {
+namespace {
+
+std::uint64_t fnv(const void *data, std::size_t n, std::uint64_t h) {
+    const auto *b = static_cast<const unsigned char *>(data);
+    for (std::size_t k = 0; k < n; ++k) {
+        h ^= b[k];
+        h *= 1099511628211ULL;
+    }
+    return h;
+}
+
+// A hash of everything that evolves: positions, velocities, rotations, forces, histories.
+std::uint64_t state_hash(const World &w) {
+    std::uint64_t h = 1469598103934665603ULL;
+    const auto &p = w.particles;
+    for (const auto *v : {&p.x, &p.z, &p.vx, &p.vz, &p.theta, &p.omega, &p.fx, &p.fz, &p.torque})
+        h = fnv(v->data(), v->size() * sizeof(double), h);
+    for (const auto &pc : w.neighbours().pairs())
+        h = fnv(&pc.s, sizeof pc.s, h);
+    for (const Bond &b : w.bonds().bonds())
+        h = fnv(&b, sizeof b, h);
+    const std::size_t t = w.bonds().tension_breaks(), s = w.bonds().shear_breaks();
+    h = fnv(&t, sizeof t, h);
+    return fnv(&s, sizeof s, h);
+}
+
+std::uint64_t run_with(int threads) {
+    set_thread_count(threads);
+    Scenario s;
+    s.packing.method = "hex";
+    s.packing.width = 60.0;
+    s.packing.height = 6.0;
+    s.box.floor_length = 20.0;
+    s.bonds.enabled = true;
+    s.shaking.amplitude = 8.0;
+    const Assembly a = make_assembly(s);
+    BuiltWorld b = build_world(s, a);
+    for (int k = 0; k < 400; ++k)
+        b.world.step();
+    EXPECT_GT(b.world.particles.size(), 8192U);
+    EXPECT_GT(b.world.bonds().tension_breaks() + b.world.bonds().shear_breaks(), 0U);
+    set_thread_count(0);
+    return state_hash(b.world);
+}
+
+TEST(Determinism, ResultsAreBitIdenticalForOneTwoAndThreeThreads) {
+    const std::uint64_t one = run_with(1);
+    EXPECT_EQ(run_with(2), one);
+    EXPECT_EQ(run_with(3), one);
+    // And run after run.
+    EXPECT_EQ(run_with(2), one);
+}
+
+} // namespace
+} // namespace mdem
