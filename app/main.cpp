@@ -42,6 +42,10 @@ int main(int argc, char **argv) {
                       "memory or output does not fit");
     run_cmd->add_flag("--overwrite", run.overwrite, "Replace an existing results directory");
     run_cmd->add_flag("--profile", run.profile, "Print the time spent in each stage of a step");
+    run_cmd
+        ->add_option("--threads", run.threads,
+                     "Threads (default: all cores); results are the same for any number")
+        ->check(CLI::NonNegativeNumber);
     run_cmd->add_flag("-q,--quiet", run.quiet, "Print nothing but warnings and errors");
 
     mdem::app::PackOptions pack;

@@ -3,6 +3,7 @@
 #include "recorder.hpp"
 
 #include "analysis/deposit.hpp"
+#include "core/threads.hpp"
 #include "io/assembly_csv.hpp"
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
@@ -324,6 +325,7 @@ std::string blowup_cause(const Prepared &p) {
 int run_command(const RunOptions &opt) {
     // A write past a file-size limit must fail as an error, not kill the process.
     std::signal(SIGXFSZ, SIG_IGN);
+    set_thread_count(opt.threads);
     Progress progress(!opt.quiet);
     Prepared p;
     if (const int rc = opt.resume.empty() ? prepare_new(opt, progress, p) : prepare_resume(opt, p))

@@ -19,6 +19,7 @@ struct RunOptions {
     bool quiet = false;
     std::string resume;   // a run directory to continue from its checkpoint
     double stop_at = 0.0; // s: stop there as if interrupted (for tests); 0: never
+    int threads = 0;      // 0: all cores (or OMP_NUM_THREADS)
 };
 
 struct PackOptions {
