@@ -33,6 +33,8 @@ std::size_t BondNetwork::form(const ParticleStore &p, const BondLaw &law) {
             continue;
         bonds_.push_back({c.i, c.j, dx, dz, len});
     }
+    dead_.assign(bonds_.size(), 0);
+    dead_count_ = 0;
     formed_ = true;
     formed_count_ = bonds_.size();
     build_incidence(p.size());
@@ -58,12 +60,16 @@ void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
     fx_.resize(bonds_.size());
     fz_.resize(bonds_.size());
     broken_.resize(bonds_.size());
-    if (!incidence_.built_for(p.size()))
+    dead_.resize(bonds_.size(), 0);
+    if (!incidence_valid_ || !incidence_.built_for(p.size()))
         build_incidence(p.size());
     int any_broken = 0;
 #pragma omp parallel for schedule(static) reduction(| : any_broken) if (parallel_worth(nb))
     for (std::ptrdiff_t kk = 0; kk < nb; ++kk) {
         const auto k = static_cast<std::size_t>(kk);
+        broken_[k] = 0;
+        if (dead_[k])
+            continue;
         const Bond &b = bonds_[k];
         const double bx = p.x[b.j] - p.x[b.i]; // eq. 4
         const double bz = p.z[b.j] - p.z[b.i];
@@ -85,8 +91,8 @@ void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
         for (std::uint32_t e = first; e < last; ++e) {
             const std::uint32_t code = incidence_.entry(e);
             const std::uint32_t k = code >> 1;
-            if (broken_[k])
-                continue; // a broken bond exerts no force in the step it breaks
+            if (dead_[k] || broken_[k])
+                continue; // a broken bond exerts no force from the step it breaks on
             if (code & 1U) {
                 fx -= fx_[k];
                 fz -= fz_[k];
@@ -100,15 +106,11 @@ void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
     }
     if (!any_broken)
         return;
-    // Stage boundary: record the breaks and drop the broken bonds, keeping the order of the
-    // rest.
-    std::size_t w = 0;
+    // The breaks of this step, recorded in bond order.
     for (std::size_t k = 0; k < bonds_.size(); ++k) {
-        const Bond &b = bonds_[k];
-        if (!broken_[k]) {
-            bonds_[w++] = b;
+        if (!broken_[k])
             continue;
-        }
+        const Bond &b = bonds_[k];
         const auto mode = static_cast<BreakMode>(broken_[k]);
         const double bx = p.x[b.j] - p.x[b.i];
         const double bz = p.z[b.j] - p.z[b.i];
@@ -116,15 +118,30 @@ void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
         events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
                           0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, mode});
         (mode == BreakMode::tension ? tension_ : shear_) += 1;
+        dead_[k] = 1;
+        ++dead_count_;
     }
+}
+
+void BondNetwork::compact() const {
+    if (dead_count_ == 0)
+        return;
+    std::size_t w = 0;
+    for (std::size_t k = 0; k < bonds_.size(); ++k)
+        if (!dead_[k])
+            bonds_[w++] = bonds_[k];
     bonds_.resize(w);
-    build_incidence(p.size());
+    dead_.assign(w, 0);
+    dead_count_ = 0;
+    incidence_valid_ = false;
 }
 
 void BondNetwork::build_incidence(std::size_t n) {
+    compact();
     incidence_.build(
         n, bonds_.size(), [&](std::size_t k) { return bonds_[k].i; },
         [&](std::size_t k) { return bonds_[k].j; });
+    incidence_valid_ = true;
 }
 
 void BondNetwork::restore(std::vector<Bond> bonds, const BondLaw &law, std::size_t formed_count,
@@ -134,7 +151,9 @@ void BondNetwork::restore(std::vector<Bond> bonds, const BondLaw &law, std::size
     std::sort(bonds_.begin(), bonds_.end(),
               [](const Bond &a, const Bond &b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });
     law_ = law;
-    incidence_ = Incidence{}; // rebuilt for the disks at the next compute
+    dead_.assign(bonds_.size(), 0);
+    dead_count_ = 0;
+    incidence_valid_ = false; // rebuilt for the disks at the next compute
     formed_ = true;
     formed_count_ = formed_count;
     tension_ = tension;

@@ -82,11 +82,16 @@ public:
     void rereference(const ParticleStore &p);
 
     // Adds the bond forces to p.fx, p.fz; appends a CrackEvent for each bond that breaks at
-    // this state and removes it. A broken bond exerts no force in the step it breaks.
+    // this state. A broken bond exerts no force from the step it breaks on; it stays in the
+    // list, marked, until the list is next read (bonds()), which removes it.
     // With `breakable` false, nothing breaks (stabilising stages).
     void compute(ParticleStore &p, double time, bool breakable, std::vector<CrackEvent> &events);
 
-    const std::vector<Bond> &bonds() const { return bonds_; }
+    // The intact bonds, sorted by (i, j).
+    const std::vector<Bond> &bonds() const {
+        compact();
+        return bonds_;
+    }
     const BondLaw &law() const { return law_; }
     void set_law(const BondLaw &law) { law_ = law; }
     bool formed() const { return formed_; }
@@ -100,10 +105,18 @@ public:
 
 private:
     void build_incidence(std::size_t n);
+    // Removes the broken bonds, keeping the order of the rest. Removing them when the list
+    // is read rather than at every break saves rebuilding the incidence table each step of
+    // a fracturing run; results do not depend on when it happens, since a broken bond adds
+    // nothing to any sum.
+    void compact() const;
 
     BondLaw law_;
-    std::vector<Bond> bonds_;
-    // Each bond's force this step and its break (a BreakMode, 0 when intact).
+    mutable std::vector<Bond> bonds_;
+    mutable std::vector<std::uint8_t> dead_; // 1: broken, awaiting removal
+    mutable std::size_t dead_count_ = 0;
+    mutable bool incidence_valid_ = false;
+    // Each bond's force this step and its break this step (a BreakMode, 0 when none).
     std::vector<double> fx_, fz_;
     std::vector<std::uint8_t> broken_;
     Incidence incidence_;
