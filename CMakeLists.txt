@@ -42,3 +42,14 @@ if(MDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+option(MDEM_BUILD_BENCH "Build the benchmarks (bench/, Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
+if(MDEM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# libFuzzer targets for the scenario and assembly CSV readers (clang only; fuzz/run.sh).
+option(MDEM_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+if(MDEM_BUILD_FUZZ)
+  add_subdirectory(fuzz)
+endif()

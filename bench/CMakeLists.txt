@@ -1,0 +1,20 @@
+# Benchmarks (bench/README.md): the step benchmark on Google Benchmark, and the tool that
+# builds the same packings for the LAMMPS comparison (compare_lammps.sh). `make bench` runs
+# them through run.sh; build in Release.
+find_package(benchmark REQUIRED)
+
+# The packings shared by both: the deposited cliff tiled to N disks and relaxed.
+add_library(mdem_bench_packing STATIC packing.cpp)
+target_link_libraries(mdem_bench_packing PUBLIC mdem_scenario mdem_io mdem_core
+                      PRIVATE mdem_warnings)
+target_include_directories(mdem_bench_packing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(mdem_bench_packing PRIVATE MDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(mdem_step_benchmark step_benchmark.cpp)
+target_link_libraries(mdem_step_benchmark PRIVATE mdem_bench_packing benchmark::benchmark
+                      mdem_warnings)
+
+add_executable(mdem_bench_case export_lammps.cpp)
+target_link_libraries(mdem_bench_case PRIVATE mdem_bench_packing CLI11::CLI11 nlohmann_json::nlohmann_json
+                      mdem_warnings)
+target_include_directories(mdem_bench_case PRIVATE ${CMAKE_BINARY_DIR}/generated)

@@ -1,0 +1,268 @@
+// mdem_bench_case: the mdem side of the LAMMPS comparison (compare_lammps.sh).
+//
+//   mdem_bench_case prepare --disks N --out DIR
+//       builds the benchmark packing of N disks (packing.hpp: the deposited cliff tiled side
+//       by side) and writes DIR/case.json (box, counts), DIR/lammps.data (LAMMPS data file,
+//       atom_style sphere) and DIR/in.lammps (the same case for LAMMPS granular: contact law,
+//       walls, floor, gravity, dt, skin);
+//   mdem_bench_case time --disks N --kind bonded|unbonded --steps S [--profile]
+//       steps mdem on the same packing S times from t = 0 (the paper's case b or a: right
+//       wall removed at t = 0) and prints one JSON line: particle-steps per second and what
+//       the window contained (neighbour rebuilds, breaks, contacts and bonds per disk).
+//
+// The LAMMPS case, matched to mdem's (docs: pair_style gran/hooke/history, fix wall/gran):
+//   - 2-D: dimension 2, mdem's z is LAMMPS's y, fix enforce2d; z periodic.
+//   - Masses: mdem's disks are unit-length cylinders, m = pi r^2 rho. This LAMMPS
+//     (29 Sep 2021) sets m = 4/3 pi r^3 * density from the data file in 2-D as in 3-D
+//     (AtomVecSphere::data_atom_post), so each disk is given its own density 3 rho / (4 r);
+//     the input prints LAMMPS's mass of atom 1 beside mdem's so that the script can check.
+//     Moment of inertia: `fix nve/sphere disc` uses m r^2 / 2, as mdem.
+//   - Normal force kn delta - meff gamma_n v_n: kn (N/m) is mdem's k_n; mdem's dashpot is
+//     c_n = 2 zeta sqrt(m* k_n) for each pair, LAMMPS's meff gamma_n with one gamma_n for all
+//     pairs, so gamma_n = 2 zeta sqrt(k_n / m*) for a representative m*: two disks of the mean
+//     mass (m* = m / 2) between disks, one (m* = m) at the walls. The same for the tangential
+//     dashpot with k_s (dampflag 1); xmu = tan(phi). LAMMPS's normal force is not clamped at
+//     zero in this version (mdem's no-tension joint is).
+//   - Walls: the left wall and the flat floor as fix wall/gran hooke/history with the same
+//     constants; the right wall is removed at t = 0 in mdem, so LAMMPS has none. The rough
+//     floor (a row of fixed disks) is a second atom type, frozen (fix freeze), its pairs
+//     excluded from the neighbour list, as mdem skips pairs of two fixed disks.
+//   - Neighbour list: skin 0.025 m, rebuilt when a disk has moved half the skin (mdem's
+//     criterion): neigh_modify delay 0 every 1 check yes.
+//   - No bonds: LAMMPS's granular styles have no breakable bond of the paper's kind (the BPM
+//     package is newer than Debian's LAMMPS), so the bonded mdem step is compared with
+//     unbonded LAMMPS granular, the closest it runs here.
+#include "packing.hpp"
+
+#include "io/assembly_csv.hpp"
+#include "io/atomic_file.hpp"
+#include "mdem/version.hpp"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+namespace fs = std::filesystem;
+using namespace mdem;
+using namespace mdem::bench;
+
+namespace {
+
+std::string num(double v) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return buf;
+}
+
+// Disks that are neither fixed nor lost.
+std::size_t mobile(const World &w) {
+    return w.particles.mobile_count();
+}
+
+std::string lammps_data(const World &w, double rho) {
+    const auto &ps = w.particles;
+    double xmax = 0.0, zmax = 0.0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        xmax = std::max(xmax, ps.x[i] + ps.r[i]);
+        zmax = std::max(zmax, ps.z[i] + ps.r[i]);
+    }
+    std::ostringstream o;
+    o << "LAMMPS data file: mdem benchmark cliff, " << mobile(w) << " disks on a rough floor of "
+      << ps.size() - mobile(w) << " fixed disks (mdem " << mdem::version << " " << mdem::git_hash
+      << ")\n\n";
+    o << ps.size() << " atoms\n2 atom types\n\n";
+    o << "-1.0 " << num(xmax + 1.0) << " xlo xhi\n";
+    o << "-1.0 " << num(zmax + 1.0) << " ylo yhi\n";
+    o << "-0.5 0.5 zlo zhi\n\n";
+    o << "Atoms # sphere\n\n";
+    // id type diameter density x y z; density 3 rho / (4 r) gives LAMMPS's sphere mass
+    // 4/3 pi r^3 density = pi r^2 rho, mdem's disk mass.
+    char line[200];
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        const int type = ps.fixed[i] ? 2 : 1;
+        std::snprintf(line, sizeof line, "%zu %d %.17g %.17g %.17g %.17g 0\n", i + 1, type,
+                      2.0 * ps.r[i], 0.75 * rho / ps.r[i], ps.x[i], ps.z[i]);
+        o << line;
+    }
+    return o.str();
+}
+
+std::string lammps_input(const World &w, double rho) {
+    const auto &ps = w.particles;
+    const ContactLaw &law = w.def().contact;
+    double msum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.fixed[i])
+            continue;
+        msum += ps.m[i];
+        ++n;
+    }
+    const double m_mean = msum / static_cast<double>(n);
+    const double m_pair = 0.5 * m_mean; // m* of two mean disks
+    const double gn = 2.0 * law.zeta * std::sqrt(law.kn / m_pair);
+    const double gt = 2.0 * law.zeta * std::sqrt(law.ks / m_pair);
+    const double gnw = 2.0 * law.zeta * std::sqrt(law.kn / m_mean);
+    const double gtw = 2.0 * law.zeta * std::sqrt(law.ks / m_mean);
+    const std::string pair_args =
+        num(law.kn) + " " + num(law.ks) + " " + num(gn) + " " + num(gt) + " " + num(law.mu) + " 1";
+    const std::string wall_args = num(law.kn) + " " + num(law.ks) + " " + num(gnw) + " " +
+                                  num(gtw) + " " + num(law.mu) + " 1";
+    std::ostringstream o;
+    o << "# The mdem benchmark cliff in LAMMPS granular (written by mdem_bench_case, mdem "
+      << mdem::version << " " << mdem::git_hash << "); see bench/export_lammps.cpp.\n"
+      << "# Contact law of mdem: kn " << num(law.kn) << " N/m, ks " << num(law.ks)
+      << " N/m, damping ratio zeta " << num(law.zeta) << ", mu " << num(law.mu) << ".\n"
+      << "# gamma = 2 zeta sqrt(k / m*), m* = " << num(m_pair) << " kg (two disks of the mean mass "
+      << num(m_mean) << " kg) between disks, m* = " << num(m_mean) << " kg at the walls.\n"
+      << "# Run with: lmp -in in.lammps -var steps S\n"
+      << "units si\n"
+      << "dimension 2\n"
+      << "atom_style sphere\n"
+      << "boundary f fm p\n"
+      << "newton off\n"
+      << "comm_modify vel yes\n"
+      << "atom_modify map array\n"
+      << "read_data lammps.data\n"
+      << "group soil type 1\n"
+      << "group floor type 2\n"
+      << "variable m1 equal mass[1]\n"
+      << "print \"MASS_CHECK lammps ${m1} mdem " << num(std::numbers::pi * ps.r[0] * ps.r[0] * rho)
+      << "\"\n"
+      << "neighbor " << num(w.def().skin) << " bin\n"
+      << "neigh_modify delay 0 every 1 check yes exclude type 2 2\n"
+      << "pair_style gran/hooke/history " << pair_args << "\n"
+      << "pair_coeff * *\n"
+      << "timestep " << num(w.def().dt) << "\n"
+      << "fix frozen floor freeze\n"
+      << "fix left soil wall/gran hooke/history " << wall_args << " xplane 0.0 NULL\n"
+      << "fix bottom soil wall/gran hooke/history " << wall_args << " yplane 0.0 NULL\n"
+      << "fix grav soil gravity " << num(-w.def().gz) << " vector 0 -1 0\n"
+      << "fix move soil nve/sphere disc\n"
+      << "fix planar all enforce2d\n"
+      << "compute ke soil ke\n"
+      << "thermo_style custom step c_ke\n"
+      << "thermo ${steps}\n"
+      << "thermo_modify lost ignore\n"
+      << "run ${steps}\n"
+      << "variable ke equal c_ke\n"
+      << "print \"KE_END ${ke}\"\n";
+    return o.str();
+}
+
+int prepare(std::size_t disks, const fs::path &out) {
+    fs::create_directories(out);
+    const TiledPacking p = bench_packing(disks);
+    const World w = make_world(StepKind::unbonded, p);
+    const double rho = bench_scenario(StepKind::unbonded, p.width).packing.density;
+    write_file_atomic(out / "lammps.data", lammps_data(w, rho));
+    write_file_atomic(out / "in.lammps", lammps_input(w, rho));
+    nlohmann::ordered_json j;
+    j["disks"] = p.disks.size();
+    j["floor_grains"] = w.particles.size() - p.disks.size();
+    j["width"] = p.width;
+    j["height"] = p.height;
+    j["tiles"] = p.tiles;
+    j["tile_disks"] = p.tile_disks;
+    j["stability_limit_dt"] = stability_limit(w).dt;
+    j["dt"] = w.def().dt;
+    write_file_atomic(out / "case.json", j.dump(2) + "\n");
+    std::cout << j.dump() << "\n";
+    return 0;
+}
+
+int time_steps(std::size_t disks, const std::string &kind_s, std::uint64_t steps, bool profile) {
+    const StepKind kind = kind_s == "bonded" ? StepKind::bonded : StepKind::unbonded;
+    const TiledPacking p = bench_packing(disks);
+    World w = make_world(kind, p);
+    w.profiling = profile;
+    const std::size_t n = mobile(w);
+    const auto rebuilds0 = w.neighbours().rebuilds();
+    const std::clock_t c0 = std::clock();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::uint64_t k = 0; k < steps; ++k)
+        w.step();
+    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    std::size_t touching = 0;
+    for (const auto &pc : w.neighbours().pairs()) {
+        const double dx = w.particles.x[pc.j] - w.particles.x[pc.i];
+        const double dz = w.particles.z[pc.j] - w.particles.z[pc.i];
+        const double rs = w.particles.r[pc.i] + w.particles.r[pc.j];
+        touching += (dx * dx + dz * dz < rs * rs) ? 1U : 0U;
+    }
+    nlohmann::ordered_json j;
+    j["code"] = "mdem";
+    j["kind"] = kind_name(kind);
+    j["disks"] = n;
+    j["steps"] = steps;
+    j["seconds"] = sec;
+    j["cpu_use"] = cpu / std::max(sec, 1e-12); // below 1: the core was shared
+    j["particle_steps_per_second"] =
+        static_cast<double>(n) * static_cast<double>(steps) / std::max(sec, 1e-12);
+    j["ns_per_particle_step"] = 1e9 * sec / (static_cast<double>(n) * static_cast<double>(steps));
+    j["rebuilds"] = w.neighbours().rebuilds() - rebuilds0;
+    j["breaks"] = w.bonds().tension_breaks() + w.bonds().shear_breaks();
+    j["bonds_per_disk"] = static_cast<double>(w.bonds().bonds().size()) / static_cast<double>(n);
+    j["pairs_per_disk"] =
+        static_cast<double>(w.neighbours().pairs().size()) / static_cast<double>(n);
+    j["disk_contacts_per_disk"] = static_cast<double>(touching) / static_cast<double>(n);
+    j["max_speed"] = w.max_speed();
+    double ke = 0.0; // translational, as LAMMPS's compute ke
+    for (std::size_t i = 0; i < w.particles.size(); ++i)
+        if (!w.particles.fixed[i])
+            ke += 0.5 * w.particles.m[i] *
+                  (w.particles.vx[i] * w.particles.vx[i] + w.particles.vz[i] * w.particles.vz[i]);
+    j["kinetic_energy"] = ke;
+    if (profile) {
+        nlohmann::ordered_json st;
+        for (std::size_t i = 0; i < StageProfile::count; ++i)
+            st[StageProfile::names[i]] = w.profile().seconds[i];
+        j["stage_seconds"] = st;
+    }
+    std::cout << j.dump() << "\n";
+    return 0;
+}
+
+} // namespace
+
+int main(int argc, char **argv) {
+    CLI::App cli{"mdem_bench_case: the benchmark packing for the LAMMPS comparison, and mdem's "
+                 "timing on it (bench/compare_lammps.sh)",
+                 "mdem_bench_case"};
+    cli.require_subcommand(1);
+    std::size_t disks = 20000;
+    std::string out, kind = "bonded";
+    std::uint64_t steps = 1000;
+    bool profile = false;
+    auto *prep = cli.add_subcommand("prepare", "Build the packing and write the LAMMPS case");
+    prep->add_option("--disks", disks, "Number of disks")->required();
+    prep->add_option("--out", out, "Directory to write")->required();
+    auto *tim = cli.add_subcommand("time", "Step mdem on a prepared packing and time it");
+    tim->add_option("--disks", disks, "Number of disks")->required();
+    tim->add_option("--kind", kind, "bonded (case b) or unbonded (case a)")
+        ->check(CLI::IsMember({"bonded", "unbonded"}));
+    tim->add_option("--steps", steps, "Steps to time")->required();
+    tim->add_flag("--profile", profile, "Add the time per stage");
+    try {
+        cli.parse(argc, argv);
+    } catch (const CLI::ParseError &e) {
+        return cli.exit(e) == 0 ? 0 : 2;
+    }
+    try {
+        if (prep->parsed())
+            return prepare(disks, out);
+        return time_steps(disks, kind, steps, profile);
+    } catch (const std::exception &e) {
+        std::cerr << "mdem_bench_case: error: " << e.what() << "\n";
+        return 1;
+    }
+}

@@ -1,0 +1,89 @@
+#include "packing.hpp"
+
+#include "io/assembly_csv.hpp"
+#include "scenario/builder.hpp"
+#include "scenario/scenario_loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <numeric>
+#include <stdexcept>
+#include <vector>
+
+#ifndef MDEM_SOURCE_DIR
+#define MDEM_SOURCE_DIR "."
+#endif
+
+namespace mdem::bench {
+
+std::filesystem::path examples_dir() {
+    if (const char *env = std::getenv("MDEM_EXAMPLES"); env != nullptr && *env != '\0')
+        return env;
+    return std::filesystem::path(MDEM_SOURCE_DIR) / "examples";
+}
+
+TiledPacking tile_cliff(const Assembly &tile, std::size_t n) {
+    if (tile.size() == 0 || n == 0)
+        throw std::invalid_argument("tile_cliff: empty tile or no disks requested");
+    TiledPacking out;
+    out.tile_disks = tile.size();
+    out.tiles = (n + tile.size() - 1) / tile.size();
+    Assembly all;
+    for (std::size_t k = 0; k < out.tiles; ++k)
+        for (std::size_t i = 0; i < tile.size(); ++i)
+            all.add(tile.x[i] + static_cast<double>(k) * tile_width, tile.z[i], tile.r[i]);
+    // The n whose right edges are leftmost: whole tiles, the last one cut by a vertical face.
+    std::vector<std::size_t> order(all.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return all.x[a] + all.r[a] < all.x[b] + all.r[b];
+    });
+    order.resize(n);
+    // Storage order of a deposition: bands of 2.1 r_max, left to right in each.
+    double rmax = 0.0;
+    for (double r : all.r)
+        rmax = std::max(rmax, r);
+    const double band = 2.1 * rmax;
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        const auto ba = static_cast<long>(std::floor(all.z[a] / band));
+        const auto bb = static_cast<long>(std::floor(all.z[b] / band));
+        return ba != bb ? ba < bb : all.x[a] < all.x[b];
+    });
+    for (std::size_t k : order) {
+        out.disks.add(all.x[k], all.z[k], all.r[k]);
+        out.height = std::max(out.height, all.z[k] + all.r[k]);
+        out.width = std::max(out.width, all.x[k] + all.r[k]);
+    }
+    // Whole tiles keep the tile's box (their last disks press into its wall by their overlap).
+    if (n % tile.size() == 0)
+        out.width = static_cast<double>(out.tiles) * tile_width;
+    return out;
+}
+
+const char *kind_name(StepKind k) {
+    return k == StepKind::bonded ? "bonded" : "unbonded";
+}
+
+Scenario bench_scenario(StepKind kind, double width) {
+    const auto file = examples_dir() / (kind == StepKind::bonded ? "cliff_modified.toml"
+                                                                 : "cliff_conventional.toml");
+    char w[64], f[64];
+    std::snprintf(w, sizeof w, "packing.width=%.17g", width);
+    std::snprintf(f, sizeof f, "box.floor_length=%.17g", floor_length);
+    Scenario s = load_scenario(file.string(), {w, f});
+    s.probes.clear(); // the examples' probes are placed for the 10 m cliff
+    return s;
+}
+
+TiledPacking bench_packing(std::size_t n) {
+    return tile_cliff(read_assembly_csv(examples_dir() / "cliff_packing.csv"), n);
+}
+
+World make_world(StepKind kind, const TiledPacking &p) {
+    const Scenario s = bench_scenario(kind, p.width);
+    return std::move(build_world(s, p.disks).world);
+}
+
+} // namespace mdem::bench

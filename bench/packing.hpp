@@ -1,0 +1,85 @@
+// The dense packings of the benchmarks: the paper's cliff at any size. Shared by the step
+// benchmark (step_benchmark.cpp) and the LAMMPS comparison (export_lammps.cpp), so that both
+// step exactly the same disks.
+//
+// The choice: the deposited 10 m x 3 m cliff (examples/cliff_packing.csv, 772 disks of Table
+// 1's radii, settled on the rough floor) tiled side by side, with no relaxation: a long cliff
+// of the paper's cross-section, N / 772 of them in a row, the right wall (removed at t = 0)
+// after the last. Every disk keeps the contacts, the coordination (1.85 disk contacts and 2.5
+// bonds per disk) and the stresses of a real deposited packing at rest; two tiles meet along
+// the flat faces that stood against the box walls, as the disks touched those walls. A 1e6-disk
+// packing by gravity deposition (mdem pack) would take hours.
+//
+// Rejected, after trying them:
+//  - Tiles on top of each other too, for the cliff's aspect ratio (width ~ sqrt(N)): the seams
+//    are not tight (a settled free surface under a tile's flat bottom leaves gaps of about
+//    3 cm), so whole tiles fall when gravity acts; relaxing for 0.1-0.3 s, with or without a
+//    viscous damper, left a packing that kept compacting, with 0.9-1.5 instead of 1.85
+//    contacts per disk, and 38 % of its bonds broke in the first 0.2 s (the 10 m cliff: 11 %).
+//    A cliff 36 times higher (1e6 disks) is another mechanical problem: its overburden presses
+//    these disks (k_n = 6e6 N/m) by half a radius and breaks bonds throughout, and it has no
+//    rest state reachable in a short relaxation.
+//  - A hexagonal lattice with jittered radii: with Table 1's spread half its pairs overlap by
+//    centimetres and the other half do not touch; it is not a deposited soil.
+//
+// The strip keeps the cliff's per-disk work in the bulk; what grows with N is the size of the
+// arrays (caches) and the cost of the global passes (neighbour rebuilds, bond compaction),
+// triggered by the moving front as in the paper's run. The floor runs 20 m beyond the right
+// wall, as in the paper (the runout of the 3 m front does not grow with N).
+//
+// Storage order: as a gravity deposition of this size would leave it, row-major in bands of
+// 2.1 r_max (the deposition grid of the builder), left to right within a band.
+#pragma once
+
+#include "core/assembly.hpp"
+#include "core/world.hpp"
+#include "scenario/scenario.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+namespace mdem::bench {
+
+// The tile: the cliff packing and its box width.
+inline constexpr double tile_width = 10.0; // m
+// The floor beyond the right wall (m), the paper's.
+inline constexpr double floor_length = 20.0;
+
+// Where the examples are (examples/cliff_packing.csv, cliff_modified.toml,
+// cliff_conventional.toml): $MDEM_EXAMPLES if set, else the source tree's examples/.
+std::filesystem::path examples_dir();
+
+struct TiledPacking {
+    Assembly disks;             // exactly the requested count, at rest
+    double width = 0.0;         // m: the box (left wall at 0, right wall at width)
+    double height = 0.0;        // m: the highest disk top
+    std::size_t tiles = 0;      // tiles side by side (the last one cut)
+    std::size_t tile_disks = 0; // disks in one tile
+};
+
+// Tiles `tile` (deposited in a box [0, tile_width], on the rough floor) side by side to
+// exactly n disks: the n whose right edges are leftmost; the right wall stands at the
+// rightmost edge.
+TiledPacking tile_cliff(const Assembly &tile, std::size_t n);
+
+enum class StepKind : std::uint8_t {
+    bonded,   // the paper's case b: bonds (Table 1, DCR2 = 1.02), right wall removed at t = 0
+    unbonded, // case a: conventional DEM, the same otherwise
+};
+const char *kind_name(StepKind k);
+
+// The scenario of a benchmark run: examples/cliff_modified.toml (bonded) or
+// cliff_conventional.toml (unbonded) with the box widened to `width`, the floor 20 m beyond
+// it. Table 1 everywhere else; dt = 2e-4 s.
+Scenario bench_scenario(StepKind kind, double width);
+
+// The benchmark packing of n disks: examples/cliff_packing.csv tiled to n.
+TiledPacking bench_packing(std::size_t n);
+
+// A world holding the packing, ready to step from t = 0 (bonds formed, when bonded, at the
+// first step as in mdem run). Refuses a dt above the stability limit (BuildError).
+World make_world(StepKind kind, const TiledPacking &p);
+
+} // namespace mdem::bench
