@@ -33,29 +33,34 @@ struct BondLaw {
     struct Result {
         double fx, fz;    // force on I from J (N), eq. 10; J gets the opposite
         double en;        // signed normal force k_cn (|b| - |d|), N: > 0 in tension
-        double es;        // |e_cs|, N
+        double es2;       // |e_cs|^2, N^2
         BreakMode broken; // the criterion met at this state, if any
     };
 
     // Eqs. 4-10 and 14-16 for the current relative vector b = x_j - x_i and the bond's d.
     Result evaluate(double bx, double bz, double dx, double dz, double dlen) const {
         const double blen = std::sqrt(bx * bx + bz * bz);
-        const double stretch = blen - dlen;    // |b| - |d|
-        const double ux = stretch * bx / blen; // C_un, eq. 6
-        const double uz = stretch * bz / blen;
+        const double stretch = blen - dlen; // |b| - |d|
+        const double s = stretch / blen;
+        const double ux = s * bx; // C_un, eq. 6
+        const double uz = s * bz;
         const double sx = (bx - dx) - ux; // C_us = C_u - C_un, eqs. 5, 7
         const double sz = (bz - dz) - uz;
         const double fx = kcn * ux + kcs * sx; // e_cn + e_cs, eqs. 8-10
         const double fz = kcn * uz + kcs * sz;
         const double en = kcn * stretch;
-        const double es = kcs * std::sqrt(sx * sx + sz * sz);
+        // |e_cs|^2 against the strength squared (both sides >= 0): no square root per bond.
+        const double es2 = kcs * kcs * (sx * sx + sz * sz);
         BreakMode mode = BreakMode::none;
-        if (blen >= dcr2 * dlen)
-            mode = BreakMode::tension;                                // eq. 14
-        else if (stretch < 0.0 ? es >= c_dem + std::abs(en) * tan_phi // eq. 15, compression
-                               : es >= c_dem)                         // eq. 16, tension
-            mode = BreakMode::shear;
-        return {fx, fz, en, es, mode};
+        if (blen >= dcr2 * dlen) {
+            mode = BreakMode::tension; // eq. 14
+        } else {
+            // eq. 15 in compression, eq. 16 in tension
+            const double strength = stretch < 0.0 ? c_dem + std::abs(en) * tan_phi : c_dem;
+            if (es2 >= strength * strength)
+                mode = BreakMode::shear;
+        }
+        return {fx, fz, en, es2, mode};
     }
 };
 

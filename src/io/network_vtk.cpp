@@ -1,6 +1,7 @@
 #include "io/network_vtk.hpp"
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 namespace mdem {
@@ -28,7 +29,7 @@ std::string bonds_to_vtp(const ParticleStore &p, const BondNetwork &bonds, doubl
         lines.push_back(point_of[b.j]);
         strain.push_back(f.en / (law.kcn * b.dlen));
         normal.push_back(f.en);
-        shear.push_back(f.es);
+        shear.push_back(std::sqrt(f.es2));
     }
     VtpBuilder v;
     v.set_points(std::move(xyz));

@@ -62,7 +62,7 @@ TEST(BondLaw, StretchedCompressedShearedAndRotatedMatchEquations8To10) {
         EXPECT_NEAR(f.fx, ref.fx, scale);
         EXPECT_NEAR(f.fz, ref.fz, scale);
         EXPECT_NEAR(f.en, ref.en, scale);
-        EXPECT_NEAR(f.es, ref.es, scale);
+        EXPECT_NEAR(std::sqrt(f.es2), ref.es, scale);
     }
     // A rigid rotation keeps |b| = |d| but loads the tangential spring: C_us = b - d.
     const double bx = dx * std::cos(th) - dz * std::sin(th),
