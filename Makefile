@@ -1,18 +1,26 @@
 # The two commands a new machine needs: `make demo` and `make test`. Both install what is
 # missing from Debian's packages (apt-get, only when something is missing), configure and
-# build with CMake, then run. Other targets: build, packing, clean.
+# build with CMake, then run. Other targets: build, test-sanitize, fuzz, packing, clean.
 BUILD   ?= build/release
 JOBS    ?= $(shell nproc)
 MDEM    := $(BUILD)/app/mdem
 DEMO_DIR ?= runs/cliff_conventional
 
 PACKAGES := build-essential cmake git python3 python3-vtk9 libtomlplusplus-dev libcli11-dev \
-            nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev
+            nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev ffmpeg
+FUZZ_PACKAGES := clang libclang-rt-14-dev
 
-.PHONY: deps build demo test packing clean
+ASAN_BUILD   ?= build/asan
+FUZZ_SECONDS ?= 60
+# -O1 keeps the sanitized suite to a few minutes (the cliff-collapse regression test steps
+# 160 000 disk-steps a run); the sanitizers see the same code.
+SANITIZE_FLAGS := -O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
-deps:
-	@missing=""; for p in $(PACKAGES); do \
+.PHONY: deps deps-fuzz build demo test test-sanitize fuzz paper packing clean bench
+
+# Installs the Debian packages of the list $(1) that are missing; apt-get runs only when one is.
+define install_missing
+	@missing=""; for p in $(1); do \
 	  dpkg-query -W -f='$${Status}' $$p 2>/dev/null | grep -q "install ok installed" || missing="$$missing $$p"; \
 	done; \
 	if [ -n "$$missing" ]; then \
@@ -20,6 +28,14 @@ deps:
 	  SUDO=""; [ "$$(id -u)" -ne 0 ] && SUDO=sudo; \
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq $$missing; \
 	fi
+endef
+
+deps:
+	$(call install_missing,$(PACKAGES))
+
+# clang and its runtime libraries (libFuzzer, sanitizers) for the fuzz targets.
+deps-fuzz: deps
+	$(call install_missing,$(FUZZ_PACKAGES))
 
 build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
@@ -32,6 +48,33 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The step benchmark (bench/README.md): writes bench/results/step.md; MDEM_BENCH_LARGE=1 adds 1e6.
+bench: build
+	bench/run.sh $(BUILD)
+
+# The whole suite again, built with g++'s AddressSanitizer (leaks included) and
+# UndefinedBehaviorSanitizer: any report aborts the test that caused it, so it fails. One
+# leak report is suppressed: the font pattern that cairo_select_font_face caches for the
+# process in fontconfig, freed only by cairo_debug_reset_static_data() and FcFini().
+test-sanitize: deps
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" \
+	  -DMDEM_BUILD_BENCH=OFF
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	printf 'leak:libfontconfig.so\n' > $(ASAN_BUILD)/lsan.supp
+	cd $(ASAN_BUILD) && ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(abspath $(ASAN_BUILD))/lsan.supp:print_suppressions=0 \
+	  ctest --output-on-failure -j $(JOBS)
+
+# libFuzzer on the scenario and assembly CSV readers, FUZZ_SECONDS per target (clang, in
+# build-fuzz); a crash fails and is kept in fuzz/crashes/, replayed by the unit tests.
+fuzz: deps-fuzz
+	bash fuzz/run.sh $(FUZZ_SECONDS)
+
+# The paper's whole study: packing, the five cases, parameter studies, figures, animations
+# and docs/paper-results.md (tools/paper.sh; a few minutes).
+paper: build
+	bash tools/paper.sh $(MDEM)
 
 # Regenerates the shared packing that every cliff example loads.
 packing: build

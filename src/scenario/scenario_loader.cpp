@@ -692,7 +692,7 @@ public:
                     fail(src, path, "expected a table, got " + describe(*v));
                 }
             } else if (const auto array = find_array(path)) {
-                std::visit([&](const auto *desc) { read_array(*desc, *v, src); }, *array);
+                std::visit([&, v = v](const auto *desc) { read_array(*desc, *v, src); }, *array);
             } else {
                 fail(src, path, unknown_message(path, v->is_table() || v->is_array_of_tables()));
             }
@@ -718,7 +718,7 @@ public:
             for (const auto &[k, v] : in_file_order(*entry.as_table())) {
                 const std::string path = at + "." + std::string(k->str());
                 const auto d = std::find_if(a.keys.begin(), a.keys.end(),
-                                            [&](const auto &key) { return key.path == k->str(); });
+                                            [&, k = k](const auto &key) { return key.path == k->str(); });
                 if (d == a.keys.end()) {
                     fail(src, path, unknown_entry_message(a, k->str()));
                 }

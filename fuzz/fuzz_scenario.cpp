@@ -1,0 +1,73 @@
+// libFuzzer target for the scenario reader: the bytes are a TOML scenario given to
+// scenario_from_string. A ScenarioError is the expected refusal of bad input; anything else
+// escaping, a crash, a sanitizer report or a hang is a bug. What loads must also round-trip:
+// scenario_to_toml, read again, gives the same text.
+//
+// The check is check_scenario_input() below. tests/unit/fuzz_regression_test.cpp includes
+// this file with MDEM_FUZZ_NO_ENTRY_POINT defined, so every kept input (fuzz/corpus/,
+// fuzz/crashes/) is replayed by the same code in the ordinary g++ test suite.
+#include "scenario/scenario_loader.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <exception>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <typeinfo>
+
+namespace mdem::fuzz {
+
+// The name the input stands under in messages; its folder (none) is the working directory,
+// against which a relative packing.file is resolved, the same way for both reads.
+inline constexpr const char *scenario_source_name = "fuzz.toml";
+
+// The bug shown by one input, or nothing when the reader behaved. A ScenarioError from the
+// input is fine; any other exception is a bug and propagates to the caller.
+inline std::optional<std::string> check_scenario_input(std::string_view bytes) {
+    const std::string text(bytes);
+    Scenario first;
+    try {
+        first = scenario_from_string(text, scenario_source_name);
+    } catch (const ScenarioError &) {
+        return std::nullopt;
+    }
+    const std::string written = scenario_to_toml(first);
+    Scenario second;
+    try {
+        second = scenario_from_string(written, scenario_source_name);
+    } catch (const ScenarioError &e) {
+        return "the text written by scenario_to_toml does not load again: " +
+               std::string(e.what()) + "\n--- written:\n" + written;
+    }
+    const std::string rewritten = scenario_to_toml(second);
+    if (rewritten != written) {
+        return "scenario_to_toml of the scenario read back differs from the text it was read "
+               "from\n--- first:\n" +
+               written + "--- second:\n" + rewritten;
+    }
+    return std::nullopt;
+}
+
+} // namespace mdem::fuzz
+
+#ifndef MDEM_FUZZ_NO_ENTRY_POINT
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size) {
+    std::optional<std::string> bug;
+    try {
+        bug = mdem::fuzz::check_scenario_input(
+            std::string_view(reinterpret_cast<const char *>(data), size));
+    } catch (const std::exception &e) {
+        bug = std::string("unexpected exception ") + typeid(e).name() + ": " + e.what();
+    } catch (...) {
+        bug = "unexpected exception of a type not derived from std::exception";
+    }
+    if (bug) {
+        std::fprintf(stderr, "fuzz_scenario: %s\n", bug->c_str());
+        std::abort();
+    }
+    return 0;
+}
+#endif
