@@ -92,12 +92,22 @@ void Recorder::after_step(const World &w) {
             continue;
         const std::size_t i = probes_[n];
         // Position and velocity at the end of the step just taken; the acceleration of
-        // eq. 13 that took the disk through it (the forces at its start).
-        const double ax = p.fx[i] * p.inv_m[i] + w.def().gx;
-        const double az = p.fz[i] * p.inv_m[i] + w.def().gz;
+        // eq. 13 that took the disk through it (the forces at its start, gravity, and the
+        // inertial input's -a(t)). A disk driven by the base is where the base puts it.
+        double x = p.x[i], vx = p.vx[i], ax = 0.0, az = 0.0;
+        if (p.driven[i]) {
+            const BaseMotion &base = w.def().shaking;
+            x = p.x0[i] + base.displacement(w.time());
+            vx = base.velocity(w.time());
+            ax = w.base_acceleration();
+        } else {
+            const bool inertial = w.def().shaking_input == ShakingInput::inertial;
+            ax = p.fx[i] * p.inv_m[i] + w.def().gx - (inertial ? w.base_acceleration() : 0.0);
+            az = p.fz[i] * p.inv_m[i] + w.def().gz;
+        }
         probes_csv_ += num(w.time()) + "," + std::to_string(n + 1) + "," + std::to_string(p.id[i]) +
-                       "," + num(p.x[i]) + "," + num(p.z[i]) + "," + num(p.vx[i]) + "," +
-                       num(p.vz[i]) + "," + num(ax) + "," + num(az) + "\n";
+                       "," + num(x) + "," + num(p.z[i]) + "," + num(vx) + "," + num(p.vz[i]) + "," +
+                       num(ax) + "," + num(az) + "\n";
     }
     if (frame_every_ && k % frame_every_ == 0)
         write_frame(w);

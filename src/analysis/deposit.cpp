@@ -81,8 +81,8 @@ SurfaceFit deposit_angle(const ParticleStore &p, double floor_level) {
 double displaced_fraction(const ParticleStore &p, double threshold) {
     std::size_t n = 0, moved = 0;
     for (std::size_t i = 0; i < p.size(); ++i) {
-        if (p.fixed[i])
-            continue;
+        if (p.fixed[i] && p.active[i])
+            continue; // a floor grain (a lost disk is fixed too, but inactive)
         ++n;
         const double dx = p.x[i] - p.x0[i], dz = p.z[i] - p.z0[i];
         // A lost disk (fallen off the floor) has moved by definition.

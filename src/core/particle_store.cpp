@@ -41,6 +41,7 @@ void ParticleStore::drive(std::size_t i) {
     driven[i] = 1;
     inv_m[i] = 0.0;
     inv_i[i] = 0.0;
+    vz[i] = 0.0;
     omega[i] = 0.0;
 }
 

@@ -113,6 +113,8 @@ public:
     // current time: zero unless shaking moves them.
     double base_offset() const { return base_u_; }
     double base_velocity() const { return base_v_; }
+    // The base acceleration during the last step (at its start).
+    double base_acceleration() const { return base_a_; }
     // Restarts the clock at zero (after a stabilising stage) and makes the current positions
     // the reference for displacements and for the base motion.
     void reset_clock();

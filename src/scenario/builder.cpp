@@ -147,6 +147,7 @@ Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bo
     deposit.box.left = deposit.box.right = deposit.box.bottom = true;
     deposit.box.remove = "none";
     deposit.bonds.enabled = false;
+    deposit.shaking.amplitude = 0.0; // the box does not shake while the packing settles
     WorldDef def = world_def(deposit);
     World w(def);
     if (s.box.floor == "rough")
@@ -252,8 +253,10 @@ void stabilise(const Scenario &s, World &w, const BuildProgress &progress) {
         }
     }
     w.hold_schedule = false;
-    if (st.rereference)
-        w.bonds().rereference(w.particles);
+    // "Stabilised, then bonded": the bonds are formed anew by eq. 1 at the stabilised
+    // positions, each passive (d = b).
+    if (st.rereference && w.bonds().formed())
+        w.bonds().form(w.particles, w.bonds().law());
     w.reset_clock();
 }
 

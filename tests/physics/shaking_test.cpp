@@ -78,9 +78,9 @@ TEST(Shaking, InertialInputPushesAFreeDiskWithMinusMA) {
     const BaseMotion m = quake();
     for (int k = 0; k < 20000; ++k) {
         w.step();
-        // Semi-implicit Euler of x'' = -a(t): the velocity is minus the base velocity up to
-        // the first-order quadrature error, at most dt times the largest jerk, A w.
-        ASSERT_NEAR(w.particles.vx[0], -m.velocity(w.time()), dt * 8.0 * 4.0 * pi) << k;
+        // Semi-implicit Euler of x'' = -a(t) sums a(t) dt at the start of each step: a left
+        // Riemann sum of the base velocity, which lags the integral by at most dt max|a|.
+        ASSERT_NEAR(w.particles.vx[0], -m.velocity(w.time()), dt * 8.0) << k;
     }
 }
 

@@ -51,7 +51,8 @@ TEST(DisplacedFraction, CountsTheDisksMovedFartherThanTheThreshold) {
     p.fix(4);        // a floor grain does not count
     p.x[1] += 0.049; // below the threshold
     p.z[2] += 0.051; // above it
-    p.active[3] = 0; // lost: moved by definition
+    p.fix(3);        // lost, as the world leaves it: fixed and inactive,
+    p.active[3] = 0; // and moved by definition
     EXPECT_DOUBLE_EQ(displaced_fraction(p, 0.05), 0.5);
 }
 
