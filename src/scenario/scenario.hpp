@@ -85,13 +85,14 @@ struct CutSpec {
 
 // A stabilising stage before t = 0: bonds formed and unbreakable, walls as at the start, no
 // shaking; it ends after `duration`, or earlier once no disk moves faster than rest_speed.
-// Then the bonds are re-referenced (passive again) and the clock starts at zero.
+// Then the bonds are formed anew at the stabilised positions (passive) and the clock starts
+// at zero.
 struct StabiliseSpec {
     double duration = 0.0;   // s; 0: no stabilising stage
     double rest_speed = 0.0; // m/s; 0: always run the whole duration
-    // Make the bonds passive at the end (d := b). A slope steeper than the friction angle
-    // is held by its bonds' forces, so making them passive releases it at t = 0; false
-    // keeps the forces the stage reached (the bonds' neutral state stays the formation).
+    // Bond anew at the end, by eq. 1 at the stabilised positions, every bond passive. A slope
+    // steeper than the friction angle is held by its bonds' forces, so this releases it at
+    // t = 0; false keeps the bonds and the forces the stage reached.
     bool rereference = true;
 };
 
