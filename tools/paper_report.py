@@ -286,9 +286,11 @@ w("The cut keeps as many disks as the paper's does (the paper's banks came from 
      "bonds without shaking and under 200 gal. " if sooner else
      "The 45 deg bank does not break sooner than the 30 deg one at 1 s. ")
   + ("By 4 s it has also lost more. " if more else
-     "**By 4 s, though, the 30 deg bank has lost as large a share or more**, unlike the "
-     "paper's finding. Its slope face is longer (from x = 4.8 m, against 7 m for the 45 deg "
-     "cut) and exposes more of its network; we have not verified that this is the cause. ")
+     f"**By 4 s, though, the two have lost about the same share** ({late[0][0]:.0f} % and "
+     f"{late[0][1]:.0f} % without shaking, {late[1][0]:.0f} % and {late[1][1]:.0f} % under "
+     f"200 gal), where the paper finds the 45 deg bank the more broken. The 30 deg slope "
+     f"face is longer (from x = 4.8 m, against 7 m for the 45 deg cut) and exposes more of "
+     f"its network; we have not verified that this is the cause. ")
   + "At 800 gal both networks are destroyed within a second, as in case c.")
 w("")
 for name in ("bank45_200gal", "bank30_200gal"):
