@@ -8,6 +8,7 @@ function(mdem_add_gtest name)
   target_link_libraries(${name} PRIVATE mdem_scenario mdem_render mdem_io mdem_analysis mdem_core
                         GTest::gtest_main mdem_warnings)
   target_compile_definitions(${name} PRIVATE MDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 

@@ -2,6 +2,8 @@
 // round trip and one test per error message) and the VTK XML writer (base64 vectors,
 // document structure, decoded payloads). They use temporary directories only and must not
 // depend on ParaView or Python (tests/cli/check_vtk.py checks the files with VTK itself).
+#include "support/temp_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -27,28 +29,7 @@ using namespace mdem;
 
 namespace {
 
-// A fresh directory, removed with its content at the end of the test.
-class TempDir {
-public:
-    TempDir() {
-        static int counter = 0;
-        path_ = fs::temp_directory_path() /
-                ("mdem_io_test_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    TempDir(const TempDir &) = delete;
-    TempDir &operator=(const TempDir &) = delete;
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    const fs::path &path() const { return path_; }
-    fs::path operator/(const std::string &name) const { return path_ / name; }
-
-private:
-    fs::path path_;
-};
+using mdem::testing::TempDir;
 
 std::string read_text(const fs::path &p) {
     std::ifstream in(p, std::ios::binary);

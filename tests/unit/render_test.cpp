@@ -4,6 +4,8 @@
 // disk, the dark shade of a moved disk, bond lines where bonds are and not elsewhere, and
 // a bold shear crack against a thin tension crack. Also the charts, reading a run
 // directory back into frames, and the animation's ffmpeg handling.
+#include "support/temp_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cairo.h>
@@ -36,27 +38,7 @@ using namespace mdem;
 
 namespace {
 
-class TempDir {
-public:
-    TempDir() {
-        static int counter = 0;
-        path_ = fs::temp_directory_path() / ("mdem_render_test_" + std::to_string(::getpid()) +
-                                             "_" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    TempDir(const TempDir &) = delete;
-    TempDir &operator=(const TempDir &) = delete;
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    const fs::path &path() const { return path_; }
-    fs::path operator/(const std::string &name) const { return path_ / name; }
-
-private:
-    fs::path path_;
-};
+using mdem::testing::TempDir;
 
 struct Pixel {
     int r, g, b;

@@ -1,6 +1,8 @@
 // Unit tests of the VTK reader: what VtpBuilder writes reads back exactly (points, cells,
 // point, cell and field arrays of every type), the disks frame and the .pvd collection
 // round-trip, and damaged files fail with an IoError naming the file.
+#include "support/temp_dir.hpp"
+
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -21,26 +23,7 @@ using namespace mdem;
 
 namespace {
 
-class TempDir {
-public:
-    TempDir() {
-        static int counter = 0;
-        path_ = fs::temp_directory_path() / ("mdem_vtp_reader_test_" + std::to_string(::getpid()) +
-                                             "_" + std::to_string(counter++));
-        fs::remove_all(path_);
-        fs::create_directories(path_);
-    }
-    TempDir(const TempDir &) = delete;
-    TempDir &operator=(const TempDir &) = delete;
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    fs::path operator/(const std::string &name) const { return path_ / name; }
-
-private:
-    fs::path path_;
-};
+using mdem::testing::TempDir;
 
 template <class F> std::string io_error_message(F &&f) {
     try {
