@@ -601,4 +601,15 @@ std::vector<std::pair<double, std::string>> read_pvd(const std::filesystem::path
     return parse_pvd(read_file_text(path), path.string());
 }
 
+std::vector<std::string_view> split_fields(std::string_view line) {
+    std::vector<std::string_view> out;
+    for (std::size_t start = 0;;) {
+        const std::size_t comma = line.find(',', start);
+        out.push_back(line.substr(start, comma == std::string_view::npos ? comma : comma - start));
+        if (comma == std::string_view::npos)
+            return out;
+        start = comma + 1;
+    }
+}
+
 } // namespace mdem

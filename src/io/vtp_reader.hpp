@@ -74,4 +74,25 @@ std::vector<std::pair<double, std::string>> read_pvd(const std::filesystem::path
 // The whole content of a file; IoError naming it when it cannot be read.
 std::string read_file_text(const std::filesystem::path &path);
 
+// Calls f(line_number, line) for every non-empty line of text (1-based numbers; a trailing
+// CR is dropped), for the small CSV tables a run writes.
+template <class F> void for_each_line(std::string_view text, F &&f) {
+    std::size_t pos = 0, line_no = 0;
+    while (pos < text.size()) {
+        std::size_t end = text.find('\n', pos);
+        if (end == std::string_view::npos)
+            end = text.size();
+        std::string_view line = text.substr(pos, end - pos);
+        pos = end + 1;
+        ++line_no;
+        if (!line.empty() && line.back() == '\r')
+            line.remove_suffix(1);
+        if (!line.empty())
+            f(line_no, line);
+    }
+}
+
+// The comma-separated fields of a line.
+std::vector<std::string_view> split_fields(std::string_view line);
+
 } // namespace mdem

@@ -79,18 +79,6 @@ namespace {
     throw IoError(file.string() + ": " + what);
 }
 
-std::vector<std::string_view> split(std::string_view line) {
-    std::vector<std::string_view> out;
-    std::size_t start = 0;
-    for (;;) {
-        const std::size_t comma = line.find(',', start);
-        out.push_back(line.substr(start, comma == std::string_view::npos ? comma : comma - start));
-        if (comma == std::string_view::npos)
-            return out;
-        start = comma + 1;
-    }
-}
-
 template <class T> T number(std::string_view s, const fs::path &file, std::size_t line) {
     T v{};
     const auto res = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -204,25 +192,14 @@ fs::path matching(const std::vector<std::pair<double, std::string>> &list, doubl
 std::vector<CrackEvent> read_cracks_csv(const fs::path &path) {
     const std::string text = read_file_text(path);
     std::vector<CrackEvent> out;
-    std::size_t pos = 0, line_no = 0;
     bool header = true;
-    while (pos < text.size()) {
-        std::size_t end = text.find('\n', pos);
-        if (end == std::string::npos)
-            end = text.size();
-        std::string_view line(text.data() + pos, end - pos);
-        pos = end + 1;
-        ++line_no;
-        if (!line.empty() && line.back() == '\r')
-            line.remove_suffix(1);
-        if (line.empty())
-            continue;
-        const auto f = split(line);
+    for_each_line(text, [&](std::size_t line_no, std::string_view line) {
+        const auto f = split_fields(line);
         if (header) {
             header = false;
             if (line != "time,id_i,id_j,x,z,nx,nz,mode")
                 fail(path, "line 1: expected the header time,id_i,id_j,x,z,nx,nz,mode");
-            continue;
+            return;
         }
         if (f.size() != 8)
             fail(path, "line " + std::to_string(line_no) + ": expected 8 fields, got " +
@@ -243,7 +220,7 @@ std::vector<CrackEvent> read_cracks_csv(const fs::path &path) {
             fail(path, "line " + std::to_string(line_no) + ": unknown mode '" + std::string(f[7]) +
                            "' (tension or shear)");
         out.push_back(c);
-    }
+    });
     if (header)
         fail(path, "empty file (no header)");
     std::stable_sort(out.begin(), out.end(),

@@ -28,34 +28,15 @@ const std::vector<double> *TimeSeries::column(std::string_view name) const {
 TimeSeries read_timeseries_csv(const fs::path &path) {
     const std::string text = read_file_text(path);
     TimeSeries ts;
-    std::size_t pos = 0, line_no = 0;
     bool header = true;
-    while (pos < text.size()) {
-        std::size_t end = text.find('\n', pos);
-        if (end == std::string::npos)
-            end = text.size();
-        std::string_view line(text.data() + pos, end - pos);
-        pos = end + 1;
-        ++line_no;
-        if (!line.empty() && line.back() == '\r')
-            line.remove_suffix(1);
-        if (line.empty())
-            continue;
-        std::vector<std::string_view> fields;
-        for (std::size_t start = 0;;) {
-            const std::size_t comma = line.find(',', start);
-            fields.push_back(line.substr(
-                start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
-            if (comma == std::string_view::npos)
-                break;
-            start = comma + 1;
-        }
+    for_each_line(text, [&](std::size_t line_no, std::string_view line) {
+        const std::vector<std::string_view> fields = split_fields(line);
         if (header) {
             for (const auto f : fields)
                 ts.names.emplace_back(f);
             ts.columns.resize(ts.names.size());
             header = false;
-            continue;
+            return;
         }
         if (fields.size() != ts.names.size())
             throw IoError(path.string() + ": line " + std::to_string(line_no) + ": " +
@@ -70,7 +51,7 @@ TimeSeries read_timeseries_csv(const fs::path &path) {
                               ": bad number '" + std::string(f) + "' in column " + ts.names[k]);
             ts.columns[k].push_back(v);
         }
-    }
+    });
     if (header)
         throw IoError(path.string() + ": empty file (no header)");
     return ts;
