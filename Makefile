@@ -7,7 +7,8 @@ MDEM    := $(BUILD)/app/mdem
 DEMO_DIR ?= runs/cliff_conventional
 
 PACKAGES := build-essential cmake git python3 python3-vtk9 libtomlplusplus-dev libcli11-dev \
-            nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev ffmpeg
+            nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev ffmpeg \
+            clang-format
 FUZZ_PACKAGES := clang libclang-rt-14-dev
 
 ASAN_BUILD   ?= build/asan
@@ -16,7 +17,7 @@ FUZZ_SECONDS ?= 60
 # 160 000 disk-steps a run); the sanitizers see the same code.
 SANITIZE_FLAGS := -O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
-.PHONY: deps deps-fuzz build demo test test-sanitize fuzz paper packing clean bench
+.PHONY: deps deps-fuzz build demo test format-check test-sanitize fuzz paper packing clean bench
 
 # Installs the Debian packages of the list $(1) that are missing; apt-get runs only when one is.
 define install_missing
@@ -48,6 +49,10 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# Fails when a C++ file has drifted from .clang-format.
+format-check:
+	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.hpp')
 
 # The step benchmark (bench/README.md): writes bench/results/step.md; MDEM_BENCH_LARGE=1 adds 1e6.
 bench: build

@@ -102,8 +102,8 @@ inline std::optional<std::string> check_assembly_csv_input(std::string_view byte
     try {
         second = read_assembly_csv(file.path());
     } catch (const IoError &e) {
-        return "the text written by assembly_to_csv does not read back: " +
-               std::string(e.what()) + "\n--- written:\n" + written;
+        return "the text written by assembly_to_csv does not read back: " + std::string(e.what()) +
+               "\n--- written:\n" + written;
     }
     if (!same_bits(first.x, second.x) || !same_bits(first.z, second.z) ||
         !same_bits(first.r, second.r) || !same_bits(first.vx, second.vx) ||

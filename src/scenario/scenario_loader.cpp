@@ -717,8 +717,9 @@ public:
             std::vector<std::string_view> given;
             for (const auto &[k, v] : in_file_order(*entry.as_table())) {
                 const std::string path = at + "." + std::string(k->str());
-                const auto d = std::find_if(a.keys.begin(), a.keys.end(),
-                                            [&, k = k](const auto &key) { return key.path == k->str(); });
+                const auto d =
+                    std::find_if(a.keys.begin(), a.keys.end(),
+                                 [&, k = k](const auto &key) { return key.path == k->str(); });
                 if (d == a.keys.end()) {
                     fail(src, path, unknown_entry_message(a, k->str()));
                 }
