@@ -1,0 +1,93 @@
+// Golden states: a hash of the final state of fixed scenarios, kept in golden_hashes.txt.
+// Any change to the results, on purpose or not, shows here. After a deliberate change of
+// the physics or of the order of floating-point sums, regenerate the file with
+// tools/regen_golden.sh (it runs this test with MDEM_REGEN_GOLDEN=1) and say so in the
+// commit, with the physics check of docs/validation.md.
+#include "scenario/builder.hpp"
+#include "scenario/scenario_loader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+namespace mdem {
+namespace {
+
+const std::string golden_file =
+    std::string(MDEM_SOURCE_DIR) + "/tests/regression/golden_hashes.txt";
+
+std::uint64_t hash_state(const World &w) {
+    std::uint64_t h = 1469598103934665603ULL;
+    const auto mix = [&](const void *data, std::size_t n) {
+        const auto *b = static_cast<const unsigned char *>(data);
+        for (std::size_t k = 0; k < n; ++k) {
+            h ^= b[k];
+            h *= 1099511628211ULL;
+        }
+    };
+    const auto &p = w.particles;
+    for (const auto *v : {&p.x, &p.z, &p.vx, &p.vz, &p.theta, &p.omega})
+        mix(v->data(), v->size() * sizeof(double));
+    for (const Bond &b : w.bonds().bonds())
+        mix(&b, sizeof b);
+    return h;
+}
+
+// The scenarios: an example file with overrides, stepped to its (shortened) end.
+std::uint64_t run(const std::string &example, const std::vector<std::string> &sets) {
+    const Scenario s = load_scenario(std::string(MDEM_SOURCE_DIR) + "/examples/" + example, sets);
+    BuiltWorld b = build_world(s, make_assembly(s));
+    const auto steps = static_cast<long>(std::llround(s.run.duration / s.run.dt));
+    for (long k = 0; k < steps; ++k)
+        b.world.step();
+    return hash_state(b.world);
+}
+
+std::map<std::string, std::string> read_golden() {
+    std::map<std::string, std::string> out;
+    std::ifstream in(golden_file);
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#')
+            continue;
+        std::istringstream fields(line);
+        std::string name, value;
+        fields >> name >> value;
+        out[name] = value;
+    }
+    return out;
+}
+
+std::string hex(std::uint64_t v) {
+    std::ostringstream o;
+    o << std::hex << v;
+    return o.str();
+}
+
+TEST(Golden, FixedScenariosEndInTheirRecordedStates) {
+    const std::map<std::string, std::uint64_t> got = {
+        {"case_a_0.5s", run("cliff_conventional.toml", {"run.duration=0.5"})},
+        {"case_b_0.5s", run("cliff_modified.toml", {"run.duration=0.5"})},
+        {"case_c_0.5s", run("cliff_earthquake.toml", {"run.duration=0.5"})},
+    };
+    if (std::getenv("MDEM_REGEN_GOLDEN")) {
+        std::ofstream out(golden_file);
+        out << "# name hash: tools/regen_golden.sh writes this file\n";
+        for (const auto &[name, h] : got)
+            out << name << " " << hex(h) << "\n";
+        GTEST_SKIP() << "regenerated " << golden_file;
+    }
+    const auto golden = read_golden();
+    for (const auto &[name, h] : got) {
+        ASSERT_TRUE(golden.count(name)) << name << " is not in " << golden_file;
+        EXPECT_EQ(hex(h), golden.at(name)) << name;
+    }
+}
+
+} // namespace
+} // namespace mdem
