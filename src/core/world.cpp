@@ -241,17 +241,19 @@ void World::compute_walls() {
     const double x_right = def_.box.width + u;
     const double floor_end = def_.box.width + def_.box.floor_length + u;
     const double top = def_.box.height;
-    for (std::size_t w = 0; w < wall_count; ++w) {
-        if (!wall_on_[w]) {
+    for (std::size_t w = 0; w < wall_count; ++w)
+        if (!wall_on_[w])
             std::fill(wall_s_[w].begin(), wall_s_[w].end(), 0.0);
-            continue;
-        }
-        auto &hist = wall_s_[w];
+            // One pass over the disks (one thread barrier), the walls in a fixed order in each.
 #pragma omp parallel for schedule(static) if (parallel_worth(static_cast <std::ptrdiff_t>(n)))
-        for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            if (p.fixed[i] || p.driven[i])
+    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        if (p.fixed[i] || p.driven[i])
+            continue;
+        for (std::size_t w = 0; w < wall_count; ++w) {
+            if (!wall_on_[w])
                 continue;
+            auto &hist = wall_s_[w];
             // n points from the disk centre towards the wall.
             double gap, nx, nz;
             switch (static_cast<WallId>(w)) {
