@@ -102,6 +102,17 @@ int report_error(const std::exception &e) {
     return 2;
 }
 
+// A failure while building or writing: a write that failed (exit code 1), or input refused
+// (exit code 2).
+int report_failure(const std::exception &e) {
+    const bool io = dynamic_cast<const IoError *>(&e) != nullptr ||
+                    dynamic_cast<const fs::filesystem_error *>(&e) != nullptr;
+    if (!io)
+        return report_error(e);
+    std::cerr << "mdem: error: " << e.what() << "\n";
+    return 1;
+}
+
 } // namespace
 
 namespace {
@@ -223,17 +234,9 @@ int prepare_new(const RunOptions &opt, Progress &progress, Prepared &p) {
         prepare_run_dir(p.dir, opt.overwrite);
         fs::create_directories(p.dir / "snapshots");
         write_file_atomic(p.dir / "scenario.toml", resolved_scenario(s));
-    } catch (const IoError &e) {
-        progress.done();
-        std::cerr << "mdem: error: " << e.what() << "\n";
-        return 1;
-    } catch (const fs::filesystem_error &e) {
-        progress.done();
-        std::cerr << "mdem: error: " << e.what() << "\n";
-        return 1;
     } catch (const std::exception &e) {
         progress.done();
-        return report_error(e);
+        return report_failure(e);
     }
     for (const auto &warn : warnings)
         std::cerr << "mdem: warning: " << warn << "\n";
@@ -450,13 +453,9 @@ int pack_command(const PackOptions &opt) {
         if (!opt.quiet)
             std::cout << "mdem: " << a.size() << " disks, top at " << fixed(top, 3) << " m, in "
                       << opt.out_file << "\n";
-    } catch (const IoError &e) {
-        progress.done();
-        std::cerr << "mdem: error: " << e.what() << "\n";
-        return 1;
     } catch (const std::exception &e) {
         progress.done();
-        return report_error(e);
+        return report_failure(e);
     }
     return 0;
 }

@@ -1,6 +1,7 @@
 #include "scenario/builder.hpp"
 
 #include "io/assembly_csv.hpp"
+#include "io/atomic_file.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -198,7 +199,12 @@ Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bo
 }
 
 Assembly from_file(const Scenario &s) {
-    Assembly a = read_assembly_csv(s.packing.file);
+    Assembly a;
+    try {
+        a = read_assembly_csv(s.packing.file);
+    } catch (const IoError &e) {
+        throw BuildError(e.what()); // a bad assembly file is bad input, not a failed write
+    }
     for (std::size_t i = 0; i < a.size(); ++i) {
         // Disks at rest press into the walls and the floor by their contact overlap, several
         // per cent of r under metres of soil: allow 20 % of r, past which the overlap itself

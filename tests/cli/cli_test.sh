@@ -217,6 +217,9 @@ bad_input)
     expect_refused "stability limit" run "$t" --set run.dt=0.002
     expect_refused "--set" run "$t" --set contact.friction_deg=abc
     expect_refused "cannot read" run "$work/missing.toml"
+    # A bad assembly file: one line naming the file and the line, exit 2.
+    printf 'x,z,r\n1.0,0.5,0.1\n2.0,oops,0.1\n' >"$work/bad.csv"
+    expect_refused "bad.csv:3" run "$t" --set packing.method=file --set "packing.file=$work/bad.csv"
     # Too big for the machine: refused up front with an estimate.
     expect_refused "of memory; this machine has" run "$t" --set packing.count=0 \
         --set packing.width=3000 --set packing.height=1000
