@@ -7,6 +7,7 @@
 // The check is check_assembly_csv_input() below. tests/unit/fuzz_regression_test.cpp
 // includes this file with MDEM_FUZZ_NO_ENTRY_POINT defined, so every kept input
 // (fuzz/corpus/, fuzz/crashes/) is replayed by the same code in the ordinary g++ test suite.
+#include "fuzz_check.hpp"
 #include "io/assembly_csv.hpp"
 #include "io/atomic_file.hpp"
 
@@ -124,19 +125,7 @@ inline std::optional<std::string> check_assembly_csv_input(std::string_view byte
 
 #ifndef MDEM_FUZZ_NO_ENTRY_POINT
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size) {
-    std::optional<std::string> bug;
-    try {
-        bug = mdem::fuzz::check_assembly_csv_input(
-            std::string_view(reinterpret_cast<const char *>(data), size));
-    } catch (const std::exception &e) {
-        bug = std::string("unexpected exception ") + typeid(e).name() + ": " + e.what();
-    } catch (...) {
-        bug = "unexpected exception of a type not derived from std::exception";
-    }
-    if (bug) {
-        std::fprintf(stderr, "fuzz_assembly_csv: %s\n", bug->c_str());
-        std::abort();
-    }
-    return 0;
+    return mdem::fuzz::fuzz_one("fuzz_assembly_csv", mdem::fuzz::check_assembly_csv_input, data,
+                                size);
 }
 #endif

@@ -51,12 +51,7 @@ using Check = std::function<std::optional<std::string>(std::string_view)>;
 
 // Runs `check` on the file; a failure names the file and how to replay it with the fuzzer.
 void expect_clean(const Check &check, const fs::path &file, std::string_view target) {
-    std::optional<std::string> bug;
-    try {
-        bug = check(bytes_of(file));
-    } catch (const std::exception &e) {
-        bug = std::string("unexpected exception: ") + e.what();
-    }
+    const std::optional<std::string> bug = mdem::fuzz::guarded(check, bytes_of(file));
     EXPECT_FALSE(bug.has_value()) << file << " (" << target << "; replay: build-fuzz/fuzz/"
                                   << target << " " << file << "): " << bug.value_or("");
 }
