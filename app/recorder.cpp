@@ -172,11 +172,11 @@ void Recorder::write_tables() const {
     if (row_every_)
         write_file_atomic(dir_ / "timeseries.csv", timeseries_);
     if (s_.bonds.enabled) {
-        std::string csv = "time,id_i,id_j,x,z,nx,nz,mode\n";
+        std::string csv = "time,id_i,id_j,x,z,nx,nz,strain,mode\n";
         for (const CrackEvent &c : cracks_)
             csv += num(c.time) + "," + std::to_string(c.id_i) + "," + std::to_string(c.id_j) + "," +
                    num(c.x) + "," + num(c.z) + "," + num(c.nx) + "," + num(c.nz) + "," +
-                   mode_name(c.mode) + "\n";
+                   num(c.strain) + "," + mode_name(c.mode) + "\n";
         write_file_atomic(dir_ / "cracks.csv", csv);
     }
     if (!probes_.empty())
@@ -225,6 +225,7 @@ std::string Recorder::save_state() const {
         w.put(c.z);
         w.put(c.nx);
         w.put(c.nz);
+        w.put(c.strain);
         w.put(static_cast<std::uint8_t>(c.mode));
     }
     w.put_string(timeseries_);
@@ -251,6 +252,7 @@ void Recorder::restore_state(const std::string &bytes) {
         c.z = r.get<double>();
         c.nx = r.get<double>();
         c.nz = r.get<double>();
+        c.strain = r.get<double>();
         c.mode = static_cast<BreakMode>(r.get<std::uint8_t>());
     }
     timeseries_ = r.get_string();

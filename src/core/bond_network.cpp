@@ -37,6 +37,7 @@ std::size_t BondNetwork::form(const ParticleStore &p, const BondLaw &law) {
     dead_count_ = 0;
     formed_ = true;
     formed_count_ = bonds_.size();
+    set_theta_ref(p);
     build_incidence(p.size());
     tension_ = shear_ = 0;
     return bonds_.size();
@@ -48,21 +49,33 @@ void BondNetwork::rereference(const ParticleStore &p) {
         b.dz = p.z[b.j] - p.z[b.i];
         b.dlen = std::sqrt(b.dx * b.dx + b.dz * b.dz);
     }
+    set_theta_ref(p);
 }
 
-// Two passes, as for the contacts: each bond's force and break check into its own slot, in
-// parallel; then each disk sums the forces of its intact bonds in bond order. The events
-// and the removal of broken bonds are done after, in bond order, so that nothing depends
-// on the number of threads.
-void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
-                          std::vector<CrackEvent> &events) {
+void BondNetwork::set_theta_ref(const ParticleStore &p) {
+    if (law_.corotational)
+        theta_ref_ = p.theta;
+    else
+        theta_ref_.clear();
+}
+
+// The first pass: each bond's force, torques and break check into its own slots, in
+// parallel. Returns whether any bond breaks.
+template <bool Corotational> bool BondNetwork::bond_forces(const ParticleStore &p, bool breakable) {
     const auto nb = static_cast<std::ptrdiff_t>(bonds_.size());
-    fx_.resize(bonds_.size());
-    fz_.resize(bonds_.size());
-    broken_.resize(bonds_.size());
-    dead_.resize(bonds_.size(), 0);
-    if (!incidence_valid_ || !incidence_.built_for(p.size()))
-        build_incidence(p.size());
+    if constexpr (Corotational) {
+        const auto n = static_cast<std::ptrdiff_t>(p.size());
+        cos_a_.resize(p.size());
+        sin_a_.resize(p.size());
+        tq_.resize(2 * bonds_.size());
+#pragma omp parallel for schedule(static) if (parallel_worth(n))
+        for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+            const auto i = static_cast<std::size_t>(ii);
+            const double a = p.theta[i] - theta_ref_[i];
+            cos_a_[i] = std::cos(a);
+            sin_a_[i] = std::sin(a);
+        }
+    }
     int any_broken = 0;
 #pragma omp parallel for schedule(static) reduction(| : any_broken) if (parallel_worth(nb))
     for (std::ptrdiff_t kk = 0; kk < nb; ++kk) {
@@ -73,13 +86,46 @@ void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
         const Bond &b = bonds_[k];
         const double bx = p.x[b.j] - p.x[b.i]; // eq. 4
         const double bz = p.z[b.j] - p.z[b.i];
-        const BondLaw::Result f = law_.evaluate(bx, bz, b.dx, b.dz, b.dlen);
+        BondLaw::Result f;
+        if constexpr (Corotational) {
+            const double wi = p.r[b.i] / (p.r[b.i] + p.r[b.j]);
+            double dsx, dsz;
+            corotated_neutral(b.dx, b.dz, wi, cos_a_[b.i], sin_a_[b.i], cos_a_[b.j], sin_a_[b.j],
+                              dsx, dsz);
+            f = law_.evaluate(bx, bz, dsx, dsz, b.dlen);
+            // The force acts at the point dividing b in the ratio of the radii: torques
+            // w_i (b x F) on I and w_j (b x F) on J, whose sum balances the couple of the
+            // two forces, so the pair's angular momentum is kept.
+            const double moment = bx * f.fz - bz * f.fx;
+            tq_[2 * k] = wi * moment;
+            tq_[2 * k + 1] = (1.0 - wi) * moment;
+        } else {
+            f = law_.evaluate(bx, bz, b.dx, b.dz, b.dlen);
+        }
         fx_[k] = f.fx;
         fz_[k] = f.fz;
         const bool breaks = breakable && f.broken != BreakMode::none;
         broken_[k] = breaks ? static_cast<std::uint8_t>(f.broken) : 0;
         any_broken |= breaks ? 1 : 0;
     }
+    return any_broken != 0;
+}
+
+// Two passes, as for the contacts: each bond's force and break check into its own slot, in
+// parallel; then each disk sums the forces of its intact bonds in bond order. The events
+// and the removal of broken bonds are done after, in bond order, so that nothing depends
+// on the number of threads.
+void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
+                          std::vector<CrackEvent> &events) {
+    fx_.resize(bonds_.size());
+    fz_.resize(bonds_.size());
+    broken_.resize(bonds_.size());
+    dead_.resize(bonds_.size(), 0);
+    if (!incidence_valid_ || !incidence_.built_for(p.size()))
+        build_incidence(p.size());
+    const bool corot = law_.corotational;
+    const bool any_broken =
+        corot ? bond_forces<true>(p, breakable) : bond_forces<false>(p, breakable);
     const auto n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for schedule(static) if (parallel_worth(n))
     for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
@@ -87,7 +133,7 @@ void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
         const std::uint32_t first = incidence_.begin(i), last = incidence_.end(i);
         if (first == last)
             continue;
-        double fx = p.fx[i], fz = p.fz[i];
+        double fx = p.fx[i], fz = p.fz[i], tq = p.torque[i];
         for (std::uint32_t e = first; e < last; ++e) {
             const std::uint32_t code = incidence_.entry(e);
             const std::uint32_t k = code >> 1;
@@ -100,9 +146,13 @@ void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
                 fx += fx_[k];
                 fz += fz_[k];
             }
+            if (corot)
+                tq += tq_[2 * std::size_t{k} + (code & 1U)];
         }
         p.fx[i] = fx;
         p.fz[i] = fz;
+        if (corot)
+            p.torque[i] = tq;
     }
     if (!any_broken)
         return;
@@ -116,7 +166,8 @@ void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
         const double bz = p.z[b.j] - p.z[b.i];
         const double blen = std::sqrt(bx * bx + bz * bz);
         events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
-                          0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, mode});
+                          0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, blen / b.dlen - 1.0,
+                          mode});
         (mode == BreakMode::tension ? tension_ : shear_) += 1;
         dead_[k] = 1;
         ++dead_count_;
@@ -145,8 +196,9 @@ void BondNetwork::build_incidence(std::size_t n) {
 }
 
 void BondNetwork::restore(std::vector<Bond> bonds, const BondLaw &law, std::size_t formed_count,
-                          std::size_t tension, std::size_t shear) {
+                          std::size_t tension, std::size_t shear, std::vector<double> theta_ref) {
     bonds_ = std::move(bonds);
+    theta_ref_ = std::move(theta_ref);
     // The canonical order, whatever order they came in: forces are summed in this order.
     std::sort(bonds_.begin(), bonds_.end(),
               [](const Bond &a, const Bond &b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });

@@ -26,6 +26,10 @@ struct BondLaw {
     double dcr2 = 1.02;   // fracture strain coefficient (eq. 14)
     double c_dem = 1000;  // cohesion as a force, N (eqs. 15-16)
     double tan_phi = 0.0; // friction of the shear criterion (eq. 15)
+    // false: eq. 7 as the paper, C_u = b - d against the fixed initial vector d (no torque).
+    // true: d turns with the disks (d* below), so a rigid rotation loads nothing, and the
+    // bond's force makes torques on both disks (angular momentum kept).
+    bool corotational = false;
 
     static BondLaw make(double kcn, double kcs, double dcr1, double dcr2, double c_dem,
                         double friction_deg);
@@ -37,7 +41,8 @@ struct BondLaw {
         BreakMode broken; // the criterion met at this state, if any
     };
 
-    // Eqs. 4-10 and 14-16 for the current relative vector b = x_j - x_i and the bond's d.
+    // Eqs. 4-10 and 14-16 for the current relative vector b = x_j - x_i and the bond's d
+    // (dx, dz: the neutral vector; dlen: the neutral length |d|).
     Result evaluate(double bx, double bz, double dx, double dz, double dlen) const {
         const double blen = std::sqrt(bx * bx + bz * bz);
         const double stretch = blen - dlen; // |b| - |d|
@@ -70,11 +75,27 @@ struct Bond {
     double dlen;        // |d| (m)
 };
 
+// The corotational neutral vector of a bond: each disk carries its share of d, from its
+// centre to the point that divides d in the ratio of the radii, and turns it with its own
+// rotation since formation (cos and sin of the angles a_i, a_j):
+//   d* = w_i R(a_i) d + w_j R(a_j) d,  w_i = r_i / (r_i + r_j).
+// A rigid rotation of the pair by a turns b and d* alike, d* = R(a) d; with no rotation
+// d* = d and the law is the paper's. Returns d* through dsx, dsz.
+inline void corotated_neutral(double dx, double dz, double wi, double ci, double si, double cj,
+                              double sj, double &dsx, double &dsz) {
+    const double wj = 1.0 - wi;
+    const double c = wi * ci + wj * cj;
+    const double s = wi * si + wj * sj;
+    dsx = c * dx - s * dz;
+    dsz = s * dx + c * dz;
+}
+
 struct CrackEvent {
     double time;             // s
     std::int64_t id_i, id_j; // stable ids of the pair
     double x, z;             // midpoint of the pair when it broke (m)
     double nx, nz;           // unit vector from I to J when it broke: the crack is across it
+    double strain;           // |b| / |d| - 1 when it broke: > 0 stretched, < 0 compressed
     BreakMode mode;
 };
 
@@ -83,13 +104,14 @@ public:
     // Forms a bond between every pair of mobile disks with (r_i + r_j) dcr1 >= R_ij (eq. 1),
     // replacing any existing bonds. Returns the number formed.
     std::size_t form(const ParticleStore &p, const BondLaw &law);
-    // Sets every bond's d to the current relative vector: the network becomes passive again.
+    // Sets every bond's d to the current relative vector (and, corotational, the disks'
+    // reference rotations to their current ones): the network becomes passive again.
     void rereference(const ParticleStore &p);
 
-    // Adds the bond forces to p.fx, p.fz; appends a CrackEvent for each bond that breaks at
-    // this state. A broken bond exerts no force from the step it breaks on; it stays in the
-    // list, marked, until the list is next read (bonds()), which removes it.
-    // With `breakable` false, nothing breaks (stabilising stages).
+    // Adds the bond forces to p.fx, p.fz (and, corotational, torques to p.torque); appends a
+    // CrackEvent for each bond that breaks at this state. A broken bond exerts no force from the
+    // step it breaks on; it stays in the list, marked, until the list is next read (bonds()), which
+    // removes it. With `breakable` false, nothing breaks (stabilising stages).
     void compute(ParticleStore &p, double time, bool breakable, std::vector<CrackEvent> &events);
 
     // The intact bonds, sorted by (i, j).
@@ -104,9 +126,13 @@ public:
     std::size_t tension_breaks() const { return tension_; }
     std::size_t shear_breaks() const { return shear_; }
 
+    // Each disk's rotation when the bonds were formed or re-referenced (corotational law
+    // only; empty otherwise): the angles a_i of d* are theta_i minus these.
+    const std::vector<double> &theta_ref() const { return theta_ref_; }
+
     // Restores a saved network (checkpoints, tests).
     void restore(std::vector<Bond> bonds, const BondLaw &law, std::size_t formed_count,
-                 std::size_t tension, std::size_t shear);
+                 std::size_t tension, std::size_t shear, std::vector<double> theta_ref = {});
 
 private:
     void build_incidence(std::size_t n);
@@ -115,6 +141,8 @@ private:
     // a fracturing run; results do not depend on when it happens, since a broken bond adds
     // nothing to any sum.
     void compact() const;
+    void set_theta_ref(const ParticleStore &p);
+    template <bool Corotational> bool bond_forces(const ParticleStore &p, bool breakable);
 
     BondLaw law_;
     mutable std::vector<Bond> bonds_;
@@ -124,6 +152,9 @@ private:
     // Each bond's force this step and its break this step (a BreakMode, 0 when none).
     std::vector<double> fx_, fz_;
     std::vector<std::uint8_t> broken_;
+    // Corotational law: the reference rotations, each disk's cos and sin of its rotation
+    // since then (this step), each bond's torque b x F on the pair (N m).
+    std::vector<double> theta_ref_, cos_a_, sin_a_, tq_;
     Incidence incidence_;
     std::vector<IndexPair> candidates_;
     PairSearch search_;

@@ -371,6 +371,7 @@ WorldState World::state() const {
     st.lost = lost_;
     st.bonds_formed = bonds_.formed();
     st.bonds = bonds_.bonds();
+    st.bond_theta_ref = bonds_.theta_ref();
     st.bonds_formed_count = bonds_.formed_count();
     st.tension_breaks = bonds_.tension_breaks();
     st.shear_breaks = bonds_.shear_breaks();
@@ -388,7 +389,7 @@ void World::restore(WorldState st) {
     lost_ = st.lost;
     if (st.bonds_formed)
         bonds_.restore(std::move(st.bonds), def_.bond_law, st.bonds_formed_count, st.tension_breaks,
-                       st.shear_breaks);
+                       st.shear_breaks, std::move(st.bond_theta_ref));
     bonds_breakable = st.bonds_breakable;
     initialised_ = true;
 }
@@ -474,10 +475,20 @@ StabilityLimit stability_limit(const World &world, double gap) {
         if (!p.fixed[pc.j])
             rows[pc.j].add_contact(law, p.inv_m[pc.j], p.inv_m[pc.i]);
     }
-    // A bond is two undamped springs, normal and tangential, in orthogonal directions.
+    // A bond is two undamped springs, normal and tangential, in orthogonal directions. A
+    // corotational bond's tangential spring also turns the disks, as a contact's does, with
+    // the lever rho r_i = |d| r_i / (r_i + r_j): on I = m r^2 / 2 the Gershgorin rows of
+    // translation and rotation give k_cs max(1 + sqrt2 rho, 2 rho^2 + sqrt2 rho) (2 + sqrt2
+    // at rho = 1, the contact's factor).
     const BondLaw &bl = world.bonds().law();
-    const double k_bond = std::max(bl.kcn, bl.kcs);
     for (const Bond &b : world.bonds().bonds()) {
+        double ks = bl.kcs;
+        if (bl.corotational) {
+            const double rho = b.dlen / (p.r[b.i] + p.r[b.j]);
+            const double s2 = std::numbers::sqrt2 * rho;
+            ks *= std::max(1.0 + s2, 2.0 * rho * rho + s2);
+        }
+        const double k_bond = std::max(bl.kcn, ks);
         rows[b.i].add(k_bond, 0.0, p.inv_m[b.i], p.inv_m[b.j]);
         rows[b.j].add(k_bond, 0.0, p.inv_m[b.j], p.inv_m[b.i]);
     }

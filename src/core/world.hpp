@@ -83,6 +83,7 @@ struct WorldState {
     std::size_t lost = 0;
     bool bonds_formed = false;
     std::vector<Bond> bonds;
+    std::vector<double> bond_theta_ref; // corotational bonds only
     std::size_t bonds_formed_count = 0, tension_breaks = 0, shear_breaks = 0;
     bool bonds_breakable = true;
 };

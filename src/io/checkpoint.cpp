@@ -71,6 +71,7 @@ void save_checkpoint(const std::filesystem::path &path, const WorldState &s,
     w.put<std::uint64_t>(s.lost);
     w.put<std::uint8_t>(s.bonds_formed ? 1 : 0);
     w.put_vector(s.bonds);
+    w.put_vector(s.bond_theta_ref);
     w.put<std::uint64_t>(s.bonds_formed_count);
     w.put<std::uint64_t>(s.tension_breaks);
     w.put<std::uint64_t>(s.shear_breaks);
@@ -135,6 +136,7 @@ Checkpoint load_checkpoint(const std::filesystem::path &path, const std::string 
     s.lost = static_cast<std::size_t>(r.get<std::uint64_t>());
     s.bonds_formed = r.get<std::uint8_t>() != 0;
     s.bonds = r.get_vector<Bond>();
+    s.bond_theta_ref = r.get_vector<double>();
     s.bonds_formed_count = static_cast<std::size_t>(r.get<std::uint64_t>());
     s.tension_breaks = static_cast<std::size_t>(r.get<std::uint64_t>());
     s.shear_breaks = static_cast<std::size_t>(r.get<std::uint64_t>());
@@ -149,6 +151,8 @@ Checkpoint load_checkpoint(const std::filesystem::path &path, const std::string 
     for (const auto &b : s.bonds)
         if (b.i >= n || b.j >= n)
             r.fail("a bond names a disk that does not exist");
+    if (!s.bond_theta_ref.empty() && s.bond_theta_ref.size() != n)
+        r.fail("bond reference rotations of the wrong length");
     if (s.x_ref.size() != n || s.z_ref.size() != n)
         r.fail("neighbour references of the wrong length");
     for (const auto &h : s.wall_s)

@@ -23,7 +23,7 @@ public:
     using IoError::IoError;
 };
 
-inline constexpr std::uint32_t checkpoint_format = 1;
+inline constexpr std::uint32_t checkpoint_format = 2;
 
 struct Checkpoint {
     WorldState world;

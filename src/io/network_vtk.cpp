@@ -44,13 +44,14 @@ std::string bonds_to_vtp(const ParticleStore &p, const BondNetwork &bonds, doubl
 }
 
 std::string cracks_to_vtp(const std::vector<CrackEvent> &cracks, double time) {
-    std::vector<double> xyz, when, normal;
+    std::vector<double> xyz, when, normal, strain;
     std::vector<std::uint8_t> mode;
     std::vector<std::int64_t> id_i, id_j;
     for (const CrackEvent &c : cracks) {
         xyz.insert(xyz.end(), {c.x, 0.0, c.z});
         when.push_back(c.time);
         normal.insert(normal.end(), {c.nx, 0.0, c.nz});
+        strain.push_back(c.strain);
         mode.push_back(static_cast<std::uint8_t>(c.mode));
         id_i.push_back(c.id_i);
         id_j.push_back(c.id_j);
@@ -61,6 +62,7 @@ std::string cracks_to_vtp(const std::vector<CrackEvent> &cracks, double time) {
     v.add_point_array("mode", 1, mode);
     v.add_point_array("time", 1, when);
     v.add_point_array("bond_direction", 3, normal);
+    v.add_point_array("strain", 1, strain);
     v.add_point_array("id_i", 1, id_i);
     v.add_point_array("id_j", 1, id_j);
     const std::array<double, 1> t = {time};

@@ -160,6 +160,7 @@ std::vector<CrackEvent> read_cracks_vtp(const fs::path &file) {
     const std::vector<std::int64_t> mode = ints(need(d, "mode", 1, file), file);
     const std::vector<double> when = need(d, "time", 1, file).as_double();
     const std::vector<double> dir = need(d, "bond_direction", 3, file).as_double();
+    const std::vector<double> strain = need(d, "strain", 1, file).as_double();
     const std::vector<std::int64_t> ii = ints(need(d, "id_i", 1, file), file);
     const std::vector<std::int64_t> jj = ints(need(d, "id_j", 1, file), file);
     for (std::size_t k = 0; k < n; ++k) {
@@ -173,6 +174,7 @@ std::vector<CrackEvent> read_cracks_vtp(const fs::path &file) {
                             d.points[3 * k + 2],
                             dir[3 * k],
                             dir[3 * k + 2],
+                            strain[k],
                             mode[k] == 1 ? BreakMode::tension : BreakMode::shear};
     }
     return out;
@@ -197,12 +199,12 @@ std::vector<CrackEvent> read_cracks_csv(const fs::path &path) {
         const auto f = split_fields(line);
         if (header) {
             header = false;
-            if (line != "time,id_i,id_j,x,z,nx,nz,mode")
-                fail(path, "line 1: expected the header time,id_i,id_j,x,z,nx,nz,mode");
+            if (line != "time,id_i,id_j,x,z,nx,nz,strain,mode")
+                fail(path, "line 1: expected the header time,id_i,id_j,x,z,nx,nz,strain,mode");
             return;
         }
-        if (f.size() != 8)
-            fail(path, "line " + std::to_string(line_no) + ": expected 8 fields, got " +
+        if (f.size() != 9)
+            fail(path, "line " + std::to_string(line_no) + ": expected 9 fields, got " +
                            std::to_string(f.size()));
         CrackEvent c{};
         c.time = number<double>(f[0], path, line_no);
@@ -212,12 +214,13 @@ std::vector<CrackEvent> read_cracks_csv(const fs::path &path) {
         c.z = number<double>(f[4], path, line_no);
         c.nx = number<double>(f[5], path, line_no);
         c.nz = number<double>(f[6], path, line_no);
-        if (f[7] == "tension")
+        c.strain = number<double>(f[7], path, line_no);
+        if (f[8] == "tension")
             c.mode = BreakMode::tension;
-        else if (f[7] == "shear")
+        else if (f[8] == "shear")
             c.mode = BreakMode::shear;
         else
-            fail(path, "line " + std::to_string(line_no) + ": unknown mode '" + std::string(f[7]) +
+            fail(path, "line " + std::to_string(line_no) + ": unknown mode '" + std::string(f[8]) +
                            "' (tension or shear)");
         out.push_back(c);
     });

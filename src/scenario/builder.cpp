@@ -315,6 +315,7 @@ WorldDef world_def(const Scenario &s) {
     d.bonds = s.bonds.enabled;
     d.bond_law = BondLaw::make(s.bonds.kcn, s.bonds.kcs, s.bonds.dcr1, s.bonds.dcr2,
                                s.bonds.cohesion, s.bonds.friction_deg);
+    d.bond_law.corotational = s.bonds.frame == "corotational";
     d.bond_form_at = s.bonds.form_at;
     d.shaking.amplitude = s.shaking.amplitude;
     d.shaking.frequency = s.shaking.frequency;

@@ -64,6 +64,9 @@ struct BondSpec {
     double cohesion = 1000.0;   // N, C_DEM of eqs. 15-16
     double friction_deg = 11.0; // deg, phi of eq. 15
     double form_at = 0.0;       // s: when the bonds are formed
+    // fixed: C_us against the initial direction of d, as eq. 7 (a rigid rotation loads the
+    // bond); corotational: d turns with the disks, and the bonds make torques.
+    std::string frame = "fixed";
 };
 
 // Horizontal base shaking (docs/physics.md, "Base shaking"): the base acceleration

@@ -227,6 +227,7 @@ const std::vector<KeyDesc> &keys() {
         MDEM_KEY(bonds.cohesion, "N", ge(0)),
         MDEM_KEY(bonds.friction_deg, "deg", closed_open(0, 90)),
         MDEM_KEY(bonds.form_at, "s", ge(0)),
+        MDEM_KEY(bonds.frame, "", one_of({"fixed", "corotational"})),
 
         MDEM_KEY(shaking.amplitude, "m/s^2", ge(0)),
         MDEM_KEY(shaking.frequency, "Hz", gt(0)),

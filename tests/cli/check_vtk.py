@@ -46,7 +46,7 @@ BOND_POINT_ARRAYS = {"id": ("long long", 1)}
 BOND_CELL_ARRAYS = {"strain": ("double", 1), "normal_force": ("double", 1),
                     "shear_force": ("double", 1)}
 CRACK_POINT_ARRAYS = {"mode": ("unsigned char", 1), "time": ("double", 1),
-                      "bond_direction": ("double", 3),
+                      "bond_direction": ("double", 3), "strain": ("double", 1),
                       "id_i": ("long long", 1), "id_j": ("long long", 1)}
 REL_TOL = 1e-12
 TYPE_SIZES = {"Int8": 1, "UInt8": 1, "Int16": 2, "UInt16": 2, "Int32": 4, "UInt32": 4,

@@ -81,7 +81,7 @@ for k in ["bonds_formed", "bonds_intact", "cracks_tension", "cracks_shear", "blo
     assert k in s, k
 assert s["bonds_formed"] > 40, s["bonds_formed"]
 cracks = list(csv.DictReader(open(os.path.join(d, "cracks.csv"))))
-assert list(cracks[0]) == ["time", "id_i", "id_j", "x", "z", "nx", "nz", "mode"] if cracks else True
+assert list(cracks[0]) == ["time", "id_i", "id_j", "x", "z", "nx", "nz", "strain", "mode"] if cracks else True
 assert s["bonds_intact"] + len(cracks) == s["bonds_formed"]
 assert sum(c["mode"] == "tension" for c in cracks) == s["cracks_tension"]
 assert sum(c["mode"] == "shear" for c in cracks) == s["cracks_shear"]
@@ -121,6 +121,13 @@ resume)
         done
     }
     same_run "$work/full" "$work/part"
+    # The same with corotational bonds, whose reference rotations live in the checkpoint.
+    corot=("${short[@]}" --set bonds.frame=corotational)
+    "$mdem" run "$eq" -o "$work/cfull" -q "${corot[@]}" || fail "full corotational run"
+    "$mdem" run "$eq" -o "$work/cpart" -q "${corot[@]}" --stop-at 0.33 2>/dev/null
+    [ $? -eq 4 ] || fail "--stop-at exit code, corotational"
+    "$mdem" run --resume "$work/cpart" -q || fail "resume, corotational"
+    same_run "$work/cfull" "$work/cpart"
     # A real SIGTERM in the middle of a run: checkpoint, outputs, exit 128 + 15; resumable.
     "$mdem" run "$eq" -o "$work/sig" -q "${short[@]}" --set run.duration=3 &
     pid=$!

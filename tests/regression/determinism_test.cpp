@@ -37,7 +37,7 @@ std::uint64_t state_hash(const World &w) {
     return fnv(&s, sizeof s, h);
 }
 
-std::uint64_t run_with(int threads) {
+std::uint64_t run_with(int threads, const char *frame) {
     set_thread_count(threads);
     Scenario s;
     s.packing.method = "hex";
@@ -45,6 +45,7 @@ std::uint64_t run_with(int threads) {
     s.packing.height = 6.0;
     s.box.floor_length = 20.0;
     s.bonds.enabled = true;
+    s.bonds.frame = frame;
     s.shaking.amplitude = 8.0;
     const Assembly a = make_assembly(s);
     BuiltWorld b = build_world(s, a);
@@ -57,11 +58,13 @@ std::uint64_t run_with(int threads) {
 }
 
 TEST(Determinism, ResultsAreBitIdenticalForOneTwoAndThreeThreads) {
-    const std::uint64_t one = run_with(1);
-    EXPECT_EQ(run_with(2), one);
-    EXPECT_EQ(run_with(3), one);
-    // And run after run.
-    EXPECT_EQ(run_with(2), one);
+    for (const char *frame : {"fixed", "corotational"}) {
+        const std::uint64_t one = run_with(1, frame);
+        EXPECT_EQ(run_with(2, frame), one) << frame;
+        EXPECT_EQ(run_with(3, frame), one) << frame;
+        // And run after run.
+        EXPECT_EQ(run_with(2, frame), one) << frame;
+    }
 }
 
 } // namespace

@@ -127,8 +127,8 @@ RenderFrame synthetic_frame() {
     f.add_disk(1.0, 0.05, 0.05, 0.0, 0.0, true, 99);
     f.has_bonds = true;
     f.bonds = {{0, 1}, {1, 2}};
-    f.cracks.push_back({0.1, 13, 14, 1.35, 0.3, 1.0, 0.0, BreakMode::tension});
-    f.cracks.push_back({0.3, 14, 15, 1.65, 0.3, 1.0, 0.0, BreakMode::shear});
+    f.cracks.push_back({0.1, 13, 14, 1.35, 0.3, 1.0, 0.0, 0.02, BreakMode::tension});
+    f.cracks.push_back({0.3, 14, 15, 1.65, 0.3, 1.0, 0.0, -0.001, BreakMode::shear});
     return f;
 }
 
@@ -398,9 +398,9 @@ TEST(Render, FramesFromRunReadTheRecordedFiles) {
     }
     write_file_atomic(dir / "particles.pvd", pvd_collection(pf));
     write_file_atomic(dir / "bonds.pvd", pvd_collection(bf));
-    write_file_atomic(dir / "cracks.csv", "time,id_i,id_j,x,z,nx,nz,mode\n"
-                                          "0.05,0,1,0.3,0.1,1,0,tension\n"
-                                          "0.2,1,2,0.5,0.1,1,0,shear\n");
+    write_file_atomic(dir / "cracks.csv", "time,id_i,id_j,x,z,nx,nz,strain,mode\n"
+                                          "0.05,0,1,0.3,0.1,1,0,0.021,tension\n"
+                                          "0.2,1,2,0.5,0.1,1,0,-0.003,shear\n");
     const std::vector<RenderFrame> frames = frames_from_run(dir.path());
     ASSERT_EQ(frames.size(), 3U);
     EXPECT_DOUBLE_EQ(frames[1].time, 0.1);
@@ -411,12 +411,14 @@ TEST(Render, FramesFromRunReadTheRecordedFiles) {
     EXPECT_EQ(frames[1].cracks.size(), 1U);
     EXPECT_EQ(frames[2].cracks.size(), 2U);
     EXPECT_EQ(frames[2].cracks[1].mode, BreakMode::shear);
+    EXPECT_DOUBLE_EQ(frames[2].cracks[1].strain, -0.003);
     EXPECT_DOUBLE_EQ(frames[2].speed[4], 2.0);
     EXPECT_NEAR(frames[2].displacement[4], 0.3, 1e-12);
     EXPECT_EQ(frames[2].id[3], p.id[3]);
 
     // a damaged cracks.csv names itself
-    write_file_atomic(dir / "cracks.csv", "time,id_i,id_j,x,z,nx,nz,mode\n0.1,0,1,0,0,1,0,slip\n");
+    write_file_atomic(dir / "cracks.csv",
+                      "time,id_i,id_j,x,z,nx,nz,strain,mode\n0.1,0,1,0,0,1,0,0,slip\n");
     try {
         (void)frames_from_run(dir.path());
         ADD_FAILURE() << "no IoError";
@@ -434,8 +436,8 @@ TEST(Render, FrameFromWorld) {
     w.particles.add(0.5, 0.1, 0.1, 2000.0);
     w.particles.add(0.7, 0.1, 0.1, 2000.0, 0.5, 0.0);
     w.initialise();
-    std::vector<CrackEvent> cracks = {{0.0, 0, 1, 0.6, 0.1, 1, 0, BreakMode::tension},
-                                      {9.0, 0, 1, 0.6, 0.1, 1, 0, BreakMode::shear}};
+    std::vector<CrackEvent> cracks = {{0.0, 0, 1, 0.6, 0.1, 1, 0, 0.02, BreakMode::tension},
+                                      {9.0, 0, 1, 0.6, 0.1, 1, 0, 0.0, BreakMode::shear}};
     const RenderFrame f = frame_from_world(w, cracks);
     EXPECT_EQ(f.size(), 2U);
     EXPECT_DOUBLE_EQ(f.speed[1], 0.5);

@@ -242,7 +242,7 @@ TEST(ScenarioLoader, ListsTheKeysOfTheTableWhenNoKeyIsClose) {
               "box, contact, bonds, shaking, cut, stabilise, output, probe");
     EXPECT_EQ(error_of("[bonds]\nwhatever_this_is = 5\n"),
               "cliff.toml: bonds.whatever_this_is: unknown key; the keys of [bonds] are enabled, "
-              "dcr1, dcr2, kcn, kcs, cohesion, friction_deg, form_at");
+              "dcr1, dcr2, kcn, kcs, cohesion, friction_deg, form_at, frame");
 }
 
 TEST(ScenarioLoader, RejectsAStringWhereANumberIsExpected) {
