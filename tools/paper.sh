@@ -41,6 +41,20 @@ run case_b_c1500 cliff_modified --set bonds.cohesion=1500
 run case_b_c2000 cliff_modified --set bonds.cohesion=2000
 run case_b_dcr1010 cliff_modified --set bonds.dcr2=1.01
 run case_b_dcr1005 cliff_modified --set bonds.dcr2=1.005
+# The same studies with corotational bonds (bonds.frame): the option beside the paper's law
+# in which a rigid rotation of a piece of the network loads none of its bonds.
+corot=(--set bonds.frame=corotational)
+run case_b_corot cliff_modified "${corot[@]}"
+run case_c_corot cliff_earthquake "${corot[@]}"
+for a in 45 30; do
+    run "bank${a}_0gal_corot" "bank$a" "${corot[@]}" --set shaking.amplitude=0
+    run "bank${a}_200gal_corot" "bank$a" "${corot[@]}" --set shaking.amplitude=2
+    run "bank${a}_corot" "bank$a" "${corot[@]}"
+done
+run bank45_soft_corot bank45 "${corot[@]}" --set shaking.amplitude=2 --set bonds.kcn=6.0e5 \
+    --set bonds.kcs=5.0e5
+run bank45_hard_corot bank45 "${corot[@]}" --set shaking.amplitude=2 --set bonds.kcn=2.4e6 \
+    --set bonds.kcs=2.0e6
 
 render() { # render RUN NAME TIMES VIEWS [more options]
     local run_name=$1 title=$2 times=$3 views=$4
@@ -61,6 +75,12 @@ render bank30_200gal "bank 30 deg (200 gal)" 0.5,1,4 bonds,displacement
 render bank45_soft "bank 45 deg, soft (k halved, 200 gal)" 4 displacement
 render bank45_hard "bank 45 deg, hard (k doubled, 200 gal)" 4 displacement
 render case_b_dcr1005 "case b, DCR2 = 1.005" 1 cracks
+render case_b_corot "case b, corotational bonds" 0.2,1 cracks
+render bank45_200gal_corot "bank 45 deg, corotational (200 gal)" 0.5,4 bonds,displacement
+render bank30_200gal_corot "bank 30 deg, corotational (200 gal)" 0.5,4 bonds,displacement
+render bank45_0gal_corot "bank 45 deg, corotational (no shaking)" 4 bonds
+render bank45_soft_corot "bank 45 deg, corotational, soft (200 gal)" 4 displacement
+render bank45_hard_corot "bank 45 deg, corotational, hard (200 gal)" 4 displacement
 
 echo "== report"
 $py tools/paper_report.py "$out" docs/paper-results.md

@@ -32,7 +32,8 @@ def cracks(name):
     path = RUNS / name / "cracks.csv"
     if not path.exists():
         return []
-    return [dict(row, time=float(row["time"]), x=float(row["x"]), z=float(row["z"]))
+    return [dict(row, time=float(row["time"]), x=float(row["x"]), z=float(row["z"]),
+                 strain=float(row["strain"]))
             for row in csv.DictReader(open(path))]
 
 
@@ -65,6 +66,16 @@ def crest_settlement(name):
     return -sum(disp[k][2] for k in sel) / len(sel), len(sel)
 
 
+def slide_head(name):
+    """How far back the slide reached: the smallest starting x of the disks that started in
+    the top 0.5 m of the bank and moved more than 0.05 m."""
+    xyz, disp = frame(name, -1)
+    start = [(p[0] - d[0], p[2] - d[2], (d[0] ** 2 + d[2] ** 2) ** 0.5) for p, d in zip(xyz, disp)]
+    top = max(z for _, z, _ in start)
+    moved = [x for x, z, u in start if z > top - 0.5 and u > 0.05]
+    return min(moved) if moved else float("nan")
+
+
 USED = []  # (run, file name) of every figure the report shows
 
 
@@ -84,6 +95,13 @@ def crack_counts(cs, t):
     return tension, len(sel) - tension
 
 
+def by_state(cs):
+    """Shear breaks of stretched bonds (eq. 16) and of compressed ones (eq. 15)."""
+    shear = [c for c in cs if c["mode"] == "shear"]
+    stretched = sum(c["strain"] >= 0.0 for c in shear)
+    return stretched, len(shear) - stretched
+
+
 cases = {
     "case_a": "a: conventional DEM",
     "case_b": "b: bonds, DCR2 = 1.02",
@@ -93,7 +111,10 @@ cases = {
 }
 paper_angle = {"case_a": "15", "case_b": "15", "case_c": "15", "bank45": "-", "bank30": "-"}
 STUDIES = ["bank45_soft", "bank45_hard", "case_b_c1500", "case_b_c2000", "case_b_dcr1010",
-           "case_b_dcr1005", "bank45_0gal", "bank30_0gal", "bank45_200gal", "bank30_200gal"]
+           "case_b_dcr1005", "bank45_0gal", "bank30_0gal", "bank45_200gal", "bank30_200gal",
+           "case_b_corot", "case_c_corot", "bank45_0gal_corot", "bank30_0gal_corot",
+           "bank45_200gal_corot", "bank30_200gal_corot", "bank45_corot", "bank30_corot",
+           "bank45_soft_corot", "bank45_hard_corot"]
 S = {name: summary(name) for name in list(cases) + STUDIES}
 T = {name: timeseries(name) for name in S}
 C = {name: cracks(name) for name in S}
@@ -209,11 +230,22 @@ for name, label in (("case_b", "Table 1 (C_DEM = 1000 N, DCR2 = 1.02)"),
 w("")
 w("Even where tension breaks at the same displacement as shear (DCR2 = 1.005), shear "
   "cracks outnumber tension cracks; with C_DEM = 2000 N the cliff hardly breaks at all. "
-  "A rotation-objective measure of the tangential displacement (one that a rigid rotation "
-  "does not load) is the change we would test first; SPEC.md allows it beside the "
-  "paper's law, never in its place.")
+  "Nor is it the rotation: with corotational bonds, which a rigid rotation does not load "
+  f"(next sections), case b has {S['case_b_corot']['cracks_tension']} tension and "
+  f"{S['case_b_corot']['cracks_shear']} shear cracks.")
 w("")
 w(img("case_b_dcr1005", "cracks", 1.0, "case b with DCR2 = 1.005, cracks at 1 s") + "\n")
+st_b, co_b = by_state(cb)
+w(f"**What the bonds were doing when they broke.** Of the {sb} shear cracks, {st_b} broke "
+  f"while their bond was stretched (|b| > |d|: eq. 16, the branch without friction) and "
+  f"{co_b} while it was compressed (eq. 15); `cracks.csv` keeps each bond's strain at the "
+  f"break. So {st_b + tb} of the {tb + sb} cracks "
+  f"({100 * (st_b + tb) / max(1, tb + sb):.0f} %) opened in bonds pulled apart: cracks "
+  f"\"due to tension\" in that sense, as the paper says most of its were, and as its "
+  f"conclusion describes (\"destroyed by the concentrated tensile force due to the "
+  f"relative movement between two clusters\"). By the criterion that broke them, though, "
+  f"they are shear cracks (the stretch stayed far below DCR2), and that is how our "
+  f"crack maps draw them. The paper does not say which of the two it counted.")
 w("")
 
 # Case c
@@ -303,7 +335,10 @@ w(f"**Where we differ.** Even without shaking, both banks lose bonds once they a
   f"Table 1's C_DEM cannot carry the slope again without breaking. Keeping the forces "
   f"(`stabilise.rereference = false`) does not save it: the bonds that held the slope "
   f"during the stage already exceed C_DEM and break at the first step. The paper's banks "
-  f"stand until shaken; with Table 1's bond strength ours do not.")
+  f"stand until shaken; with Table 1's bond strength and the paper's law ours do not. "
+  f"With corotational bonds they do (next section): the slump of a passive bank turns "
+  f"pieces of its network a little, and it is that turn, loading eq. 7's tangential "
+  f"springs, that breaks them.")
 w("")
 for name in ("bank45", "bank30"):
     for t in (1.0, 4.0):
@@ -335,6 +370,83 @@ else:
 w("")
 w(img("bank45_soft", "displacement", 4.0, "soft bank, displaced at 4 s") + "\n")
 w(img("bank45_hard", "displacement", 4.0, "hard bank, displaced at 4 s") + "\n")
+w("")
+# The corotational variant
+w("## With corotational bonds")
+w("")
+w("The same studies with `bonds.frame = \"corotational\"`: each bond's neutral vector turns "
+  "with the rotations of its two disks, so that a rigid rotation of a piece of the network "
+  "loads none of its bonds, and the bonds make the torques that keep angular momentum "
+  "(docs/physics.md, \"The corotational variant\"). It is an option beside the paper's law; "
+  "the paper's own law stays the default and gives every number above. Where the paper "
+  "says its secondary structure \"does not take into account the effect of the rotation "
+  "of particles\", eq. 7 also counts the turning of a whole piece of network as shear; "
+  "these runs show what changes when it does not.")
+w("")
+w("| bank | bonds broken at 1 s / 4 s: no shaking | 200 gal | 800 gal | crest settlement at "
+  "4 s, 200 gal (m) |")
+w("| --- | --- | --- | --- | --- |")
+for a_ in ("45", "30"):
+    n = f"bank{a_}"
+    cells = [f"{broken(v, 1.0):.0f} % / {broken(v, 4.0):.0f} %"
+             for v in (f"{n}_0gal_corot", f"{n}_200gal_corot", f"{n}_corot")]
+    w(f"| {a_} deg | " + " | ".join(cells)
+      + f" | {crest_settlement(f'{n}_200gal_corot')[0]:.3f} |")
+w("")
+c_early = [(broken(f"bank45{v}", t), broken(f"bank30{v}", t))
+           for t in (1.0, 4.0) for v in ("_200gal_corot",)]
+stands = max(broken("bank45_0gal_corot", 4.0), broken("bank30_0gal_corot", 4.0))
+w(f"Without shaking both banks now stand: at most {stands:.0f} % of their bonds break by "
+  f"4 s, against {broken('bank45_0gal', 4.0):.0f} % with the paper's law. Under 200 gal "
+  f"the 45 deg bank breaks sooner and more than the 30 deg one, as in the paper: "
+  f"{c_early[0][0]:.0f} % against {c_early[0][1]:.0f} % at 1 s, {c_early[1][0]:.0f} % "
+  f"against {c_early[1][1]:.0f} % at 4 s. At 800 gal both networks are still destroyed, "
+  f"for the reason given for case c, which is a matter of strength, not of rotation: "
+  f"case c with corotational bonds keeps {S['case_c_corot']['bonds_intact']} of its "
+  f"{S['case_c_corot']['bonds_formed']} bonds at 4 s.")
+w("")
+for name in ("bank45_200gal_corot", "bank30_200gal_corot"):
+    for t in (0.5, 4.0):
+        w(img(name, "bonds", t, f"{name}, intact bonds at {t} s") + "\n")
+w(img("bank45_0gal_corot", "bonds", 4.0, "bank 45 deg, corotational, no shaking, at 4 s")
+  + "\n")
+soft_c, _ = crest_settlement("bank45_soft_corot")
+hard_c, _ = crest_settlement("bank45_hard_corot")
+base_c, _ = crest_settlement("bank45_200gal_corot")
+w("Soft against hard soil, as above (the 45 deg bank under 200 gal, bond springs halved "
+  "and doubled), with corotational bonds:")
+w("")
+w("| bank 45 deg, 200 gal, corotational | k_cn (N/m) | crest settlement at 4 s (m) | "
+  "bonds broken at 4 s | displaced (> 0.05 m) | slide reaches back to x (m) |")
+w("| --- | --- | --- | --- | --- | --- |")
+heads = {}
+for label, name, k, v in (("soft", "bank45_soft_corot", "6.0e5", soft_c),
+                          ("Table 1", "bank45_200gal_corot", "1.2e6", base_c),
+                          ("hard", "bank45_hard_corot", "2.4e6", hard_c)):
+    heads[label] = slide_head(name)
+    w(f"| {label} | {k} | {v:.3f} | {broken(name, 4.0):.0f} % | "
+      f"{100 * S[name]['displaced_fraction']:.0f} % | {heads[label]:.1f} |")
+w("")
+w("The last column is how far back into the bank the slide reached: the smallest starting "
+  "x of the disks that started in its top 0.5 m and moved more than 0.05 m (the slope's "
+  "upper edge is at x = 7 m).")
+w("")
+monotone = soft_c > base_c > hard_c
+w(("The soft bank sinks deeper than the hard one, and its slide reaches further back "
+   f"({heads['soft']:.1f} m against {heads['hard']:.1f} m). " if soft_c > hard_c else
+   "**The soft bank does not sink deeper than the hard one** even so. ")
+  + ("The trend is monotone." if monotone else
+     f"**The trend is not monotone, though**: the bank with Table 1's springs sinks most "
+     f"({base_c:.3f} m); its slide reached back to x = {heads['Table 1']:.1f} m, into the "
+     f"crest that the settlement measure averages over. One packing is one sample and a "
+     f"slide is all or nothing, so a trend needs several packings per stiffness, which we "
+     f"have not run."))
+w("")
+w(img("bank45_soft_corot", "displacement", 4.0, "soft bank, corotational, displaced at 4 s")
+  + "\n")
+w(img("bank45_hard_corot", "displacement", 4.0, "hard bank, corotational, displaced at 4 s")
+  + "\n")
+w(img("case_b_corot", "cracks", 1.0, "case b, corotational bonds, cracks at 1 s") + "\n")
 w("")
 w("## Animations")
 w("")
