@@ -6,7 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/resource.h>
 #include <unistd.h>
+
+#include <csignal>
 
 #include <bit>
 #include <cmath>
@@ -165,6 +168,93 @@ TEST(AtomicFile, FailedRenameRemovesTemporary) {
 TEST(AtomicFile, RejectsPathWithoutFileName) {
     TempDir dir;
     EXPECT_THROW(write_file_atomic(dir.path() / "", "x"), IoError);
+}
+
+// A text of n bytes that differs from place to place.
+std::string pattern(std::size_t n, unsigned seed) {
+    std::string s(n, '\0');
+    std::uint32_t v = seed * 2654435761U + 1U;
+    for (char &c : s) {
+        v = v * 1664525U + 1013904223U;
+        c = static_cast<char>(v >> 24);
+    }
+    return s;
+}
+
+TEST(AtomicFileWriter, ManyPiecesMakeTheFile) {
+    TempDir dir;
+    const fs::path p = dir / "out.bin";
+    write_file_atomic(p, "old");
+    // Pieces from one byte to several buffers, so that the buffer fills, is flushed and is
+    // bypassed; 0-byte pieces too.
+    const std::size_t big = AtomicFileWriter::buffer_size;
+    const std::vector<std::size_t> sizes = {1, 0, 7, 4096, big - 5, 3, big, 1, 2 * big + 11, 0, 5};
+    std::string expected;
+    {
+        AtomicFileWriter out(p);
+        for (std::size_t k = 0; k < sizes.size(); ++k) {
+            const std::string piece = pattern(sizes[k], static_cast<unsigned>(k));
+            out.write(piece);
+            expected += piece;
+            EXPECT_EQ(out.size(), expected.size());
+        }
+        // Until the commit, the target is the old file and the temporary is beside it.
+        EXPECT_EQ(read_text(p), "old");
+        const std::string tmp = ".out.bin.tmp." + std::to_string(::getpid());
+        EXPECT_TRUE(fs::exists(dir / tmp));
+        out.commit();
+        EXPECT_THROW(out.write("x"), IoError);
+    }
+    EXPECT_EQ(read_text(p), expected);
+    EXPECT_EQ(dir_entries(dir.path()), std::vector<std::string>{"out.bin"});
+}
+
+TEST(AtomicFileWriter, WithoutCommitLeavesTheTargetAsItWas) {
+    TempDir dir;
+    const fs::path p = dir / "out.txt";
+    write_file_atomic(p, "old");
+    {
+        AtomicFileWriter out(p);
+        out.write(pattern(3 * AtomicFileWriter::buffer_size, 1)); // reaches the disk
+        out.write("more");
+    }
+    EXPECT_EQ(read_text(p), "old");
+    EXPECT_EQ(dir_entries(dir.path()), std::vector<std::string>{"out.txt"});
+    {
+        AtomicFileWriter out(dir / "new.txt");
+        out.write("never committed");
+    }
+    EXPECT_EQ(dir_entries(dir.path()), std::vector<std::string>{"out.txt"});
+}
+
+TEST(AtomicFileWriter, FailedWriteRemovesTheTemporary) {
+    TempDir dir;
+    const fs::path p = dir / "out.txt";
+    write_file_atomic(p, "old");
+    // A file-size limit makes the write fail (EFBIG once SIGXFSZ is ignored).
+    rlimit saved{};
+    ASSERT_EQ(::getrlimit(RLIMIT_FSIZE, &saved), 0);
+    rlimit small = saved;
+    small.rlim_cur = 64 * 1024;
+    const auto old_handler = std::signal(SIGXFSZ, SIG_IGN);
+    ASSERT_EQ(::setrlimit(RLIMIT_FSIZE, &small), 0);
+    std::string msg;
+    {
+        AtomicFileWriter out(p);
+        msg = io_error_message([&] {
+            for (int k = 0; k < 4; ++k)
+                out.write(pattern(AtomicFileWriter::buffer_size, static_cast<unsigned>(k)));
+            out.commit();
+        });
+        EXPECT_EQ(dir_entries(dir.path()), std::vector<std::string>{"out.txt"});
+        EXPECT_THROW(out.write("x"), IoError);
+    }
+    ::setrlimit(RLIMIT_FSIZE, &saved);
+    std::signal(SIGXFSZ, old_handler);
+    EXPECT_NE(msg.find(p.string()), std::string::npos) << msg;
+    EXPECT_NE(msg.find("File too large"), std::string::npos) << msg;
+    EXPECT_EQ(read_text(p), "old");
+    EXPECT_EQ(dir_entries(dir.path()), std::vector<std::string>{"out.txt"});
 }
 
 // ---------------------------------------------------------------- assembly CSV
