@@ -211,7 +211,9 @@ std::vector<std::pair<double, std::string>> get_frames(ByteReader &r) {
 } // namespace
 
 std::string Recorder::save_state() const {
-    ByteWriter w;
+    std::string out;
+    StringSink sink(out);
+    ByteWriter w(sink);
     w.put_vector(probes_);
     put_frames(w, particle_frames_);
     put_frames(w, bond_frames_);
@@ -232,7 +234,7 @@ std::string Recorder::save_state() const {
     w.put_string(probes_csv_);
     w.put(render_zmax_);
     w.put(render_speed_max_);
-    return w.bytes();
+    return out;
 }
 
 void Recorder::restore_state(const std::string &bytes) {

@@ -358,25 +358,23 @@ std::size_t World::contact_count() const {
     return c;
 }
 
-WorldState World::state() const {
-    WorldState st;
-    st.particles = particles;
-    st.pairs = nlist_.pairs();
-    st.x_ref = nlist_.x_ref();
-    st.z_ref = nlist_.z_ref();
-    st.wall_s = wall_s_;
-    st.wall_on = wall_on_;
-    st.time = time_;
-    st.steps = steps_;
-    st.lost = lost_;
-    st.bonds_formed = bonds_.formed();
-    st.bonds = bonds_.bonds();
-    st.bond_theta_ref = bonds_.theta_ref();
-    st.bonds_formed_count = bonds_.formed_count();
-    st.tension_breaks = bonds_.tension_breaks();
-    st.shear_breaks = bonds_.shear_breaks();
-    st.bonds_breakable = bonds_breakable;
-    return st;
+WorldStateView World::state() const {
+    return {.particles = particles,
+            .pairs = nlist_.pairs(),
+            .x_ref = nlist_.x_ref(),
+            .z_ref = nlist_.z_ref(),
+            .wall_s = wall_s_,
+            .wall_on = wall_on_,
+            .time = time_,
+            .steps = steps_,
+            .lost = lost_,
+            .bonds_formed = bonds_.formed(),
+            .bonds = bonds_.bonds(),
+            .bond_theta_ref = bonds_.theta_ref(),
+            .bonds_formed_count = bonds_.formed_count(),
+            .tension_breaks = bonds_.tension_breaks(),
+            .shear_breaks = bonds_.shear_breaks(),
+            .bonds_breakable = bonds_breakable};
 }
 
 void World::restore(WorldState st) {

@@ -88,6 +88,25 @@ struct WorldState {
     bool bonds_breakable = true;
 };
 
+// A world's state read in place: the fields of WorldState, referring to the world's own
+// arrays (valid while the world does not step). Checkpoints are written from it, without a
+// copy of the state.
+struct WorldStateView {
+    const ParticleStore &particles;
+    const std::vector<PairContact> &pairs;
+    const std::vector<double> &x_ref, &z_ref;
+    const std::array<std::vector<double>, wall_count> &wall_s;
+    std::array<bool, wall_count> wall_on;
+    double time;
+    std::uint64_t steps;
+    std::size_t lost;
+    bool bonds_formed;
+    const std::vector<Bond> &bonds;
+    const std::vector<double> &bond_theta_ref;
+    std::size_t bonds_formed_count, tension_breaks, shear_breaks;
+    bool bonds_breakable;
+};
+
 // Why a world's state cannot go on.
 struct Blowup {
     std::size_t disk; // storage index
@@ -128,7 +147,8 @@ public:
 
     const NeighbourList &neighbours() const { return nlist_; }
 
-    WorldState state() const;
+    // The state as it stands, read in place (nothing is copied).
+    WorldStateView state() const;
     // Restores a state taken from a world built with the same definition.
     void restore(WorldState st);
 

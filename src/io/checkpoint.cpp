@@ -3,7 +3,8 @@
 #include <bit>
 #include <cstring>
 #include <fstream>
-#include <sstream>
+#include <stdexcept>
+#include <vector>
 
 namespace mdem {
 
@@ -14,14 +15,49 @@ static_assert(std::endian::native == std::endian::little,
 
 constexpr char magic[8] = {'M', 'D', 'E', 'M', 'C', 'K', 'P', 'T'};
 
-std::uint64_t fnv1a(std::string_view s) {
-    std::uint64_t h = 1469598103934665603ULL;
-    for (const char c : s) {
-        h ^= static_cast<unsigned char>(c);
-        h *= 1099511628211ULL;
+constexpr std::size_t head_size = sizeof magic + 4 + 8;
+
+// FNV-1a, 64 bits, over the bytes given so far.
+class Fnv1a {
+public:
+    void add(std::string_view s) {
+        std::uint64_t h = h_;
+        for (const char c : s) {
+            h ^= static_cast<unsigned char>(c);
+            h *= 1099511628211ULL;
+        }
+        h_ = h;
     }
-    return h;
-}
+    std::uint64_t value() const { return h_; }
+
+private:
+    std::uint64_t h_ = 1469598103934665603ULL;
+};
+
+// Counts the bytes, keeps none: the payload's length before it is written.
+class CountingSink final : public ByteSink {
+public:
+    void write(std::string_view bytes) override { n_ += bytes.size(); }
+    std::uint64_t count() const { return n_; }
+
+private:
+    std::uint64_t n_ = 0;
+};
+
+// Passes the bytes on and checksums them.
+class ChecksumSink final : public ByteSink {
+public:
+    explicit ChecksumSink(ByteSink &next) : next_(next) {}
+    void write(std::string_view bytes) override {
+        hash_.add(bytes);
+        next_.write(bytes);
+    }
+    std::uint64_t checksum() const { return hash_.value(); }
+
+private:
+    ByteSink &next_;
+    Fnv1a hash_;
+};
 
 void put_particles(ByteWriter &w, const ParticleStore &p) {
     for (const auto *v : {&p.x, &p.z, &p.vx, &p.vz, &p.theta, &p.omega, &p.fx, &p.fz, &p.torque,
@@ -52,11 +88,8 @@ ParticleStore get_particles(ByteReader &r) {
     return p;
 }
 
-} // namespace
-
-void save_checkpoint(const std::filesystem::path &path, const WorldState &s,
-                     const std::string &extra, const std::string &version) {
-    ByteWriter w;
+void put_payload(ByteWriter &w, const WorldStateView &s, const std::string &extra,
+                 const std::string &version) {
     w.put_string(version);
     put_particles(w, s.particles);
     w.put_vector(s.pairs);
@@ -77,18 +110,29 @@ void save_checkpoint(const std::filesystem::path &path, const WorldState &s,
     w.put<std::uint64_t>(s.shear_breaks);
     w.put<std::uint8_t>(s.bonds_breakable ? 1 : 0);
     w.put_string(extra);
-    const std::string &payload = w.bytes();
+}
 
-    ByteWriter file;
-    std::string out(magic, sizeof magic);
-    file.put<std::uint32_t>(checkpoint_format);
-    file.put<std::uint64_t>(payload.size());
-    out += file.bytes();
-    out += payload;
-    ByteWriter tail;
-    tail.put<std::uint64_t>(fnv1a(payload));
-    out += tail.bytes();
-    write_file_atomic(path, out);
+} // namespace
+
+void save_checkpoint(const std::filesystem::path &path, const WorldStateView &s,
+                     const std::string &extra, const std::string &version) {
+    // The header holds the payload's length: count it first, then write it.
+    CountingSink counter;
+    ByteWriter count(counter);
+    put_payload(count, s, extra, version);
+
+    AtomicFileWriter file(path);
+    ByteWriter head(file);
+    file.write(std::string_view(magic, sizeof magic));
+    head.put<std::uint32_t>(checkpoint_format);
+    head.put<std::uint64_t>(counter.count());
+    ChecksumSink payload(file);
+    ByteWriter body(payload);
+    put_payload(body, s, extra, version);
+    if (file.size() != head_size + counter.count())
+        throw std::logic_error("save_checkpoint: the payload changed while it was written");
+    head.put<std::uint64_t>(payload.checksum());
+    file.commit();
 }
 
 Checkpoint load_checkpoint(const std::filesystem::path &path, const std::string &version) {
@@ -96,27 +140,40 @@ Checkpoint load_checkpoint(const std::filesystem::path &path, const std::string 
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw CheckpointError(name + ": cannot read the checkpoint");
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    const std::string data = buf.str();
-    const std::size_t head = sizeof magic + 4 + 8;
-    if (data.size() < head + 8 || std::memcmp(data.data(), magic, sizeof magic) != 0)
+    in.seekg(0, std::ios::end);
+    const std::streamoff end = in.tellg();
+    in.seekg(0);
+    const auto file_size = end > 0 ? static_cast<std::uint64_t>(end) : 0;
+    char head[head_size] = {};
+    if (file_size < head_size + 8 || !in.read(head, head_size) ||
+        std::memcmp(head, magic, sizeof magic) != 0)
         throw CheckpointError(name + ": not an mdem checkpoint (no MDEMCKPT header)");
-    ByteReader hr(std::string_view(data).substr(sizeof magic, 12), name);
+    ByteReader hr(std::string_view(head + sizeof magic, 12), name);
     const auto format = hr.get<std::uint32_t>();
     const auto size = hr.get<std::uint64_t>();
     if (format != checkpoint_format)
         throw CheckpointError(name + ": checkpoint format " + std::to_string(format) +
                               ", this mdem reads format " + std::to_string(checkpoint_format));
-    if (size != data.size() - head - 8)
+    if (size != file_size - head_size - 8)
         throw CheckpointError(name + ": corrupted checkpoint: its length does not match "
                                      "(truncated?)");
-    const std::string_view payload = std::string_view(data).substr(head, size);
-    ByteReader tr(std::string_view(data).substr(head + size, 8), name);
-    if (tr.get<std::uint64_t>() != fnv1a(payload))
-        throw CheckpointError(name + ": corrupted checkpoint: checksum mismatch");
+    // The checksum first, a buffer at a time, so that nothing is decoded from a damaged file.
+    {
+        Fnv1a hash;
+        std::vector<char> buf(std::size_t{1} << 20);
+        ByteReader pr(in, size + 8, name);
+        for (std::uint64_t left = size; left > 0;) {
+            const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(left, buf.size()));
+            pr.get_bytes(buf.data(), n);
+            hash.add(std::string_view(buf.data(), n));
+            left -= n;
+        }
+        if (pr.get<std::uint64_t>() != hash.value())
+            throw CheckpointError(name + ": corrupted checkpoint: checksum mismatch");
+    }
+    in.seekg(static_cast<std::streamoff>(head_size));
 
-    ByteReader r(payload, name);
+    ByteReader r(in, size, name);
     Checkpoint c;
     c.version = r.get_string();
     if (c.version != version)

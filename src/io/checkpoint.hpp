@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <istream>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -31,74 +32,94 @@ struct Checkpoint {
     std::string version; // of the program that wrote it
 };
 
-// `version` identifies the program; load_checkpoint refuses a different one.
-void save_checkpoint(const std::filesystem::path &path, const WorldState &world,
+// `version` identifies the program; load_checkpoint refuses a different one. The state is
+// written straight from `world` through a bounded buffer, and read back array by array: no
+// copy of the whole file is held in memory either way.
+void save_checkpoint(const std::filesystem::path &path, const WorldStateView &world,
                      const std::string &extra, const std::string &version);
 Checkpoint load_checkpoint(const std::filesystem::path &path, const std::string &version);
 
-// Little-endian binary encoding of plain values, used for checkpoints and their blobs.
+// Little-endian binary encoding of plain values into a sink, used for checkpoints and their
+// blobs.
 class ByteWriter {
 public:
+    explicit ByteWriter(ByteSink &out) : out_(out) {}
     template <class T> void put(const T &v) {
         static_assert(std::is_trivially_copyable_v<T>);
-        out_.append(reinterpret_cast<const char *>(&v), sizeof v);
+        out_.write(std::string_view(reinterpret_cast<const char *>(&v), sizeof v));
     }
     template <class T> void put_vector(const std::vector<T> &v) {
+        static_assert(std::is_trivially_copyable_v<T>);
         put<std::uint64_t>(v.size());
-        if (!v.empty())
-            out_.append(reinterpret_cast<const char *>(v.data()), v.size() * sizeof(T));
+        out_.write(
+            std::string_view(reinterpret_cast<const char *>(v.data()), v.size() * sizeof(T)));
     }
-    void put_string(const std::string &s) {
+    void put_string(std::string_view s) {
         put<std::uint64_t>(s.size());
-        out_ += s;
+        out_.write(s);
     }
-    const std::string &bytes() const { return out_; }
 
 private:
-    std::string out_;
+    ByteSink &out_;
 };
 
-// Reads what ByteWriter wrote; throws CheckpointError (naming `source`) past the end.
+// Reads what ByteWriter wrote, from memory or from a stream; throws CheckpointError (naming
+// `source`) past the end.
 class ByteReader {
 public:
     ByteReader(std::string_view bytes, std::string source)
-        : in_(bytes), source_(std::move(source)) {}
+        : in_(bytes), size_(bytes.size()), source_(std::move(source)) {}
+    // The next `size` bytes of `in`.
+    ByteReader(std::istream &in, std::uint64_t size, std::string source)
+        : stream_(&in), size_(size), source_(std::move(source)) {}
     template <class T> T get() {
         static_assert(std::is_trivially_copyable_v<T>);
         T v;
-        std::memcpy(&v, take(sizeof v), sizeof v);
+        get_bytes(&v, sizeof v);
         return v;
     }
     template <class T> std::vector<T> get_vector() {
+        static_assert(std::is_trivially_copyable_v<T>);
         const auto n = get<std::uint64_t>();
-        if (n > (in_.size() - pos_) / std::max<std::size_t>(sizeof(T), 1))
+        if (n > left() / std::max<std::size_t>(sizeof(T), 1))
             fail("a list longer than the data");
         std::vector<T> v(static_cast<std::size_t>(n));
-        if (n)
-            std::memcpy(v.data(), take(v.size() * sizeof(T)), v.size() * sizeof(T));
+        get_bytes(v.data(), v.size() * sizeof(T));
         return v;
     }
     std::string get_string() {
         const auto n = get<std::uint64_t>();
-        if (n > in_.size() - pos_)
+        if (n > left())
             fail("a string longer than the data");
-        return std::string(take(static_cast<std::size_t>(n)), static_cast<std::size_t>(n));
+        std::string s(static_cast<std::size_t>(n), '\0');
+        get_bytes(s.data(), s.size());
+        return s;
     }
-    bool at_end() const { return pos_ == in_.size(); }
+    // The next n bytes, as they are.
+    void get_bytes(void *dst, std::size_t n) {
+        if (n > left())
+            fail("it ends early");
+        if (n == 0)
+            return;
+        if (stream_) {
+            stream_->read(static_cast<char *>(dst), static_cast<std::streamsize>(n));
+            if (static_cast<std::size_t>(stream_->gcount()) != n)
+                fail("it ends early");
+        } else {
+            std::memcpy(dst, in_.data() + pos_, n);
+        }
+        pos_ += n;
+    }
+    bool at_end() const { return left() == 0; }
     [[noreturn]] void fail(const std::string &what) const {
         throw CheckpointError(source_ + ": corrupted checkpoint: " + what);
     }
 
 private:
-    const char *take(std::size_t n) {
-        if (n > in_.size() - pos_)
-            fail("it ends early");
-        const char *p = in_.data() + pos_;
-        pos_ += n;
-        return p;
-    }
+    std::uint64_t left() const { return size_ - pos_; }
     std::string_view in_;
-    std::size_t pos_ = 0;
+    std::istream *stream_ = nullptr;
+    std::uint64_t size_ = 0, pos_ = 0;
     std::string source_;
 };
 
