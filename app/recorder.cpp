@@ -36,6 +36,13 @@ const char *mode_name(BreakMode m) {
     return m == BreakMode::tension ? "tension" : "shear";
 }
 
+// Streams a VTK piece to its file.
+void write_piece(const fs::path &path, const VtpPiece &piece) {
+    AtomicFileWriter out(path);
+    write_vtp(out, piece);
+    out.commit();
+}
+
 std::string frame_name(const char *stem, std::size_t k) {
     char name[64];
     std::snprintf(name, sizeof name, "snapshots/%s_%06zu.vtp", stem, k);
@@ -132,24 +139,23 @@ void Recorder::write_frame(const World &w) {
             render_view(frame, view, scene, opt, dir_ / name);
         }
     }
-    VtpBuilder b = particles_vtp_builder(w.particles, t);
-    if (w.bonds().formed()) {
-        const BlockStats st = blocks(w);
-        std::vector<std::int64_t> block;
-        for (std::size_t i = 0; i < w.particles.size(); ++i)
-            if (w.particles.active[i])
-                block.push_back(st.block_of[i]);
-        b.add_point_array("block", 1, block);
-    }
     const std::size_t k = particle_frames_.size();
-    write_file_atomic(dir_ / frame_name("particles", k), b.str());
+    {
+        BlockStats st;
+        std::vector<DiskValues> extra;
+        if (w.bonds().formed()) {
+            st = blocks(w);
+            extra.emplace_back("block", st.block_of);
+        }
+        write_piece(dir_ / frame_name("particles", k), particles_piece(w.particles, t, extra));
+    }
     particle_frames_.emplace_back(t, frame_name("particles", k));
     write_file_atomic(dir_ / "particles.pvd", pvd_collection(particle_frames_));
     if (s_.bonds.enabled) {
-        write_file_atomic(dir_ / frame_name("bonds", k), bonds_to_vtp(w.particles, w.bonds(), t));
+        write_piece(dir_ / frame_name("bonds", k), bonds_piece(w.particles, w.bonds(), t));
         bond_frames_.emplace_back(t, frame_name("bonds", k));
         write_file_atomic(dir_ / "bonds.pvd", pvd_collection(bond_frames_));
-        write_file_atomic(dir_ / frame_name("cracks", k), cracks_to_vtp(cracks_, t));
+        write_piece(dir_ / frame_name("cracks", k), cracks_piece(cracks_, t));
         crack_frames_.emplace_back(t, frame_name("cracks", k));
         write_file_atomic(dir_ / "cracks.pvd", pvd_collection(crack_frames_));
     }
@@ -188,7 +194,7 @@ void Recorder::finish(const World &) {
 }
 
 void Recorder::write_inspection_frame(const World &w, const std::string &name) const {
-    write_file_atomic(dir_ / name, particles_to_vtp(w.particles, w.time()));
+    write_piece(dir_ / name, particles_piece(w.particles, w.time()));
 }
 
 namespace {

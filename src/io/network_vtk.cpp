@@ -1,73 +1,114 @@
 #include "io/network_vtk.hpp"
 
-#include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
+#include <memory>
 
 namespace mdem {
 
+namespace {
+
+// An array of value(cracks[k], out) for each crack k.
+template <class T, class F>
+VtpValues crack_values(const std::vector<CrackEvent> &cracks, std::string name, int components,
+                       F value) {
+    return vtp_values<T>(std::move(name), components, cracks.size(),
+                         [&cracks, value](std::size_t k, T *o) { value(cracks[k], o); });
+}
+
+} // namespace
+
+VtpPiece bonds_piece(const ParticleStore &p, const BondNetwork &bonds, double time) {
+    const IndexList shown = active_disks(p);
+    // The point of each disk (none for an inactive one) and the bonds shown, both ends active.
+    constexpr auto none = std::numeric_limits<std::uint32_t>::max();
+    auto point_of = std::make_shared<std::vector<std::uint32_t>>(p.size(), none);
+    for (std::size_t k = 0; k < shown->size(); ++k)
+        (*point_of)[(*shown)[k]] = static_cast<std::uint32_t>(k);
+    const std::vector<Bond> &list = bonds.bonds();
+    std::vector<std::uint32_t> intact;
+    intact.reserve(list.size());
+    for (std::size_t k = 0; k < list.size(); ++k)
+        if ((*point_of)[list[k].i] != none && (*point_of)[list[k].j] != none)
+            intact.push_back(static_cast<std::uint32_t>(k));
+    const IndexList lines = std::make_shared<const std::vector<std::uint32_t>>(std::move(intact));
+
+    VtpPiece v;
+    v.points = indexed_values<double>("Points", 3, shown, [&p](std::size_t i, double *o) {
+        o[0] = p.x[i];
+        o[1] = 0.0;
+        o[2] = p.z[i];
+    });
+    v.lines = indexed_values<std::int64_t>("connectivity", 2, lines,
+                                           [&list, point_of](std::size_t k, std::int64_t *o) {
+                                               o[0] = (*point_of)[list[k].i];
+                                               o[1] = (*point_of)[list[k].j];
+                                           });
+    v.point_arrays.push_back(indexed_values<std::int64_t>(
+        "id", 1, shown, [&p](std::size_t i, std::int64_t *o) { *o = p.id[i]; }));
+    // A cell array of what(force, bond) for each bond shown.
+    const BondLaw law = bonds.law();
+    const auto force_array = [&](std::string name, auto what) {
+        return indexed_values<double>(
+            std::move(name), 1, lines, [&p, &list, law, what](std::size_t k, double *o) {
+                const Bond &b = list[k];
+                const BondLaw::Result f =
+                    law.evaluate(p.x[b.j] - p.x[b.i], p.z[b.j] - p.z[b.i], b.dx, b.dz, b.dlen);
+                *o = what(f, b);
+            });
+    };
+    const double kcn = law.kcn;
+    v.cell_arrays.push_back(force_array("strain", [kcn](const BondLaw::Result &f, const Bond &b) {
+        return f.en / (kcn * b.dlen);
+    }));
+    v.cell_arrays.push_back(
+        force_array("normal_force", [](const BondLaw::Result &f, const Bond &) { return f.en; }));
+    v.cell_arrays.push_back(force_array(
+        "shear_force", [](const BondLaw::Result &f, const Bond &) { return std::sqrt(f.es2); }));
+    v.field_arrays.push_back(time_value(time));
+    return v;
+}
+
 std::string bonds_to_vtp(const ParticleStore &p, const BondNetwork &bonds, double time) {
-    std::vector<std::int64_t> point_of(p.size(), -1);
-    std::vector<double> xyz;
-    std::vector<std::int64_t> ids;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        if (!p.active[i])
-            continue;
-        point_of[i] = static_cast<std::int64_t>(ids.size());
-        xyz.insert(xyz.end(), {p.x[i], 0.0, p.z[i]});
-        ids.push_back(p.id[i]);
-    }
-    std::vector<std::int64_t> lines;
-    std::vector<double> strain, normal, shear;
-    const BondLaw &law = bonds.law();
-    for (const Bond &b : bonds.bonds()) {
-        if (point_of[b.i] < 0 || point_of[b.j] < 0)
-            continue;
-        const BondLaw::Result f =
-            law.evaluate(p.x[b.j] - p.x[b.i], p.z[b.j] - p.z[b.i], b.dx, b.dz, b.dlen);
-        lines.push_back(point_of[b.i]);
-        lines.push_back(point_of[b.j]);
-        strain.push_back(f.en / (law.kcn * b.dlen));
-        normal.push_back(f.en);
-        shear.push_back(std::sqrt(f.es2));
-    }
-    VtpBuilder v;
-    v.set_points(std::move(xyz));
-    v.set_lines(std::move(lines));
-    v.add_point_array("id", 1, ids);
-    v.add_cell_array("strain", 1, strain);
-    v.add_cell_array("normal_force", 1, normal);
-    v.add_cell_array("shear_force", 1, shear);
-    const std::array<double, 1> t = {time};
-    v.add_field_array("TimeValue", t);
-    return v.str();
+    return vtp_string(bonds_piece(p, bonds, time));
+}
+
+VtpPiece cracks_piece(const std::vector<CrackEvent> &cracks, double time) {
+    VtpPiece v;
+    v.points = crack_values<double>(cracks, "Points", 3, [](const CrackEvent &c, double *o) {
+        o[0] = c.x;
+        o[1] = 0.0;
+        o[2] = c.z;
+    });
+    v.verts = vtp_values<std::int64_t>(
+        "connectivity", 1, cracks.size(),
+        [](std::size_t k, std::int64_t *o) { *o = static_cast<std::int64_t>(k); });
+    auto &a = v.point_arrays;
+    a.push_back(
+        crack_values<std::uint8_t>(cracks, "mode", 1, [](const CrackEvent &c, std::uint8_t *o) {
+            *o = static_cast<std::uint8_t>(c.mode);
+        }));
+    a.push_back(crack_values<double>(cracks, "time", 1,
+                                     [](const CrackEvent &c, double *o) { *o = c.time; }));
+    a.push_back(
+        crack_values<double>(cracks, "bond_direction", 3, [](const CrackEvent &c, double *o) {
+            o[0] = c.nx;
+            o[1] = 0.0;
+            o[2] = c.nz;
+        }));
+    a.push_back(crack_values<double>(cracks, "strain", 1,
+                                     [](const CrackEvent &c, double *o) { *o = c.strain; }));
+    a.push_back(crack_values<std::int64_t>(
+        cracks, "id_i", 1, [](const CrackEvent &c, std::int64_t *o) { *o = c.id_i; }));
+    a.push_back(crack_values<std::int64_t>(
+        cracks, "id_j", 1, [](const CrackEvent &c, std::int64_t *o) { *o = c.id_j; }));
+    v.field_arrays.push_back(time_value(time));
+    return v;
 }
 
 std::string cracks_to_vtp(const std::vector<CrackEvent> &cracks, double time) {
-    std::vector<double> xyz, when, normal, strain;
-    std::vector<std::uint8_t> mode;
-    std::vector<std::int64_t> id_i, id_j;
-    for (const CrackEvent &c : cracks) {
-        xyz.insert(xyz.end(), {c.x, 0.0, c.z});
-        when.push_back(c.time);
-        normal.insert(normal.end(), {c.nx, 0.0, c.nz});
-        strain.push_back(c.strain);
-        mode.push_back(static_cast<std::uint8_t>(c.mode));
-        id_i.push_back(c.id_i);
-        id_j.push_back(c.id_j);
-    }
-    VtpBuilder v;
-    v.set_points(std::move(xyz));
-    v.set_verts_all_points();
-    v.add_point_array("mode", 1, mode);
-    v.add_point_array("time", 1, when);
-    v.add_point_array("bond_direction", 3, normal);
-    v.add_point_array("strain", 1, strain);
-    v.add_point_array("id_i", 1, id_i);
-    v.add_point_array("id_j", 1, id_j);
-    const std::array<double, 1> t = {time};
-    v.add_field_array("TimeValue", t);
-    return v.str();
+    return vtp_string(cracks_piece(cracks, time));
 }
 
 } // namespace mdem

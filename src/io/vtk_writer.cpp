@@ -2,13 +2,13 @@
 // file-format specification. Owns the encoding only; no file writing, no analysis.
 #include "io/vtk_writer.hpp"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <charconv>
 #include <cmath>
 #include <cstring>
-#include <stdexcept>
-#include <type_traits>
+#include <optional>
 
 namespace mdem {
 
@@ -16,17 +16,6 @@ static_assert(std::endian::native == std::endian::little,
               "the VTK writer emits the host's bytes as LittleEndian");
 
 namespace {
-
-template <class T> constexpr std::string_view vtk_type_name() {
-    if constexpr (std::is_same_v<T, double>)
-        return "Float64";
-    else if constexpr (std::is_same_v<T, std::int64_t>)
-        return "Int64";
-    else {
-        static_assert(std::is_same_v<T, std::uint8_t>);
-        return "UInt8";
-    }
-}
 
 std::string xml_escape(std::string_view s) {
     std::string out;
@@ -53,10 +42,6 @@ std::string xml_escape(std::string_view s) {
         }
     }
     return out;
-}
-
-template <class T> std::string_view bytes_of(std::span<const T> data) {
-    return {reinterpret_cast<const char *>(data.data()), data.size_bytes()};
 }
 
 // Appends the base64 encoding of bytes; appending runs whose lengths are multiples of 3
@@ -88,29 +73,106 @@ void append_base64(std::string &out, std::string_view bytes) {
     }
 }
 
-// Characters of a DataArray element holding bytes, apart from its attributes.
-std::size_t data_array_size(std::size_t bytes) {
-    return (8 + bytes + 2) / 3 * 4 + 160;
-}
+// Text and base64 streams into a sink, through a small buffer. A base64 stream given in
+// pieces encodes as the concatenation of the pieces would.
+class DocumentOut {
+public:
+    explicit DocumentOut(ByteSink &out) : out_(out) {}
+    void text(std::string_view s) {
+        buf_.append(s);
+        flush_if_full();
+    }
+    void base64(std::string_view bytes) {
+        if (carried_ > 0) {
+            const std::size_t take = std::min(3 - carried_, bytes.size());
+            std::memcpy(carry_.data() + carried_, bytes.data(), take);
+            carried_ += take;
+            bytes.remove_prefix(take);
+            if (carried_ < 3)
+                return;
+            append_base64(buf_, std::string_view(carry_.data(), 3));
+            carried_ = 0;
+        }
+        const std::size_t whole = bytes.size() / 3 * 3;
+        for (std::size_t at = 0; at < whole; at += chunk) {
+            append_base64(buf_, bytes.substr(at, std::min(chunk, whole - at)));
+            flush_if_full();
+        }
+        carried_ = bytes.size() - whole;
+        std::memcpy(carry_.data(), bytes.data() + whole, carried_);
+    }
+    // Ends a base64 stream: its last bytes, padded.
+    void end_base64() {
+        append_base64(buf_, std::string_view(carry_.data(), carried_));
+        carried_ = 0;
+    }
+    void flush() {
+        out_.write(buf_);
+        buf_.clear();
+    }
+
+private:
+    static constexpr std::size_t chunk = 3 * 16384; // bytes encoded at a time
+    void flush_if_full() {
+        if (buf_.size() >= 4 * 16384)
+            flush();
+    }
+    ByteSink &out_;
+    std::string buf_;
+    std::array<char, 3> carry_{};
+    std::size_t carried_ = 0;
+};
 
 // <DataArray ...>base64([UInt64 byte count][bytes])</DataArray>, with the given extra
-// attributes (each starting with a space).
-void append_data_array(std::string &out, std::string_view indent, std::string_view type,
-                       std::string_view name, std::string_view attributes, std::string_view bytes) {
-    out.append(indent).append("<DataArray type=\"").append(type);
-    out.append("\" Name=\"").append(xml_escape(name)).append("\"").append(attributes);
-    out.append(" format=\"binary\">");
-    // The 8-byte header with the first data byte makes 9 bytes, a whole number of base64
-    // quanta, so the data can be encoded in place after it as one stream.
-    const std::uint64_t n = bytes.size();
-    std::array<char, sizeof n + 1> head{};
-    std::memcpy(head.data(), &n, sizeof n);
-    const std::size_t lead = bytes.empty() ? 0 : 1;
-    if (lead > 0)
-        head[sizeof n] = bytes[0];
-    append_base64(out, std::string_view(head.data(), sizeof n + lead));
-    append_base64(out, bytes.substr(lead));
-    out.append("</DataArray>\n");
+// attributes (each starting with a space); the values are made a block at a time.
+void write_data_array(DocumentOut &out, std::string_view indent, std::string_view name,
+                      std::string_view attributes, const VtpValues &a) {
+    out.text(indent);
+    out.text("<DataArray type=\"");
+    out.text(a.type);
+    out.text("\" Name=\"");
+    out.text(xml_escape(name));
+    out.text("\"");
+    out.text(attributes);
+    out.text(" format=\"binary\">");
+    const std::uint64_t n = a.bytes();
+    out.base64(std::string_view(reinterpret_cast<const char *>(&n), sizeof n));
+    const std::size_t tuple_bytes = static_cast<std::size_t>(a.components) * a.value_size;
+    if (a.tuples > 0) {
+        const std::size_t block = std::max<std::size_t>(1, 3 * 8192 / tuple_bytes) * 3;
+        const auto buf = std::make_unique_for_overwrite<std::byte[]>(block * tuple_bytes);
+        for (std::size_t first = 0; first < a.tuples; first += block) {
+            const std::size_t count = std::min(block, a.tuples - first);
+            a.fill(first, count, buf.get());
+            out.base64(
+                std::string_view(reinterpret_cast<const char *>(buf.get()), count * tuple_bytes));
+        }
+    }
+    out.end_base64();
+    out.text("</DataArray>\n");
+}
+
+void check_array(const VtpValues &a, std::string_view what, std::string_view type, int components) {
+    if (a.tuples > 0 && (a.type != type || a.components != components))
+        throw std::logic_error("VTK piece: the " + std::string(what) + " must be " +
+                               std::string(type) + " with " + std::to_string(components) +
+                               " components");
+    if (a.tuples > 0 && !a.fill)
+        throw std::logic_error("VTK piece: the " + std::string(what) + " have no values");
+}
+
+// Every array has its values and, unless n is empty, n tuples.
+void check_arrays(const std::vector<VtpValues> &arrays, std::optional<std::size_t> n,
+                  const char *kind) {
+    for (const VtpValues &a : arrays) {
+        if (n && a.tuples != *n)
+            throw std::logic_error("VTK piece: " + std::string(kind) + " array '" + a.name +
+                                   "' has " + std::to_string(a.tuples) + " tuples, expected " +
+                                   std::to_string(*n));
+        if (a.tuples > 0 && !a.fill)
+            throw std::logic_error("VTK piece: " + std::string(kind) + " array '" + a.name +
+                                   "' has no values");
+    }
 }
 
 void check_indices(std::span<const std::int64_t> indices, std::size_t n_points,
@@ -129,16 +191,87 @@ std::string base64_encode(std::string_view bytes) {
     return out;
 }
 
+void write_vtp(ByteSink &sink, const VtpPiece &piece) {
+    const std::size_t n_points = piece.point_count();
+    check_array(piece.points, "points", "Float64", 3);
+    check_array(piece.verts, "vertex cells", "Int64", 1);
+    check_array(piece.lines, "line cells", "Int64", 2);
+    check_arrays(piece.point_arrays, n_points, "point");
+    check_arrays(piece.cell_arrays, piece.cell_count(), "cell");
+    check_arrays(piece.field_arrays, std::nullopt, "field");
+
+    DocumentOut out(sink);
+    auto arrays = [&out](const std::vector<VtpValues> &list, std::string_view indent,
+                         bool with_tuples) {
+        for (const VtpValues &a : list) {
+            std::string attributes = " NumberOfComponents=\"" + std::to_string(a.components) + "\"";
+            if (with_tuples)
+                attributes += " NumberOfTuples=\"" + std::to_string(a.tuples) + "\"";
+            write_data_array(out, indent, a.name, attributes, a);
+        }
+    };
+    // connectivity and offsets of cells with `per_cell` points each
+    auto cells = [&out](std::string_view tag, const VtpValues &connectivity) {
+        if (connectivity.tuples == 0)
+            return;
+        const auto per_cell = static_cast<std::int64_t>(connectivity.components);
+        const VtpValues offsets = vtp_values<std::int64_t>(
+            "offsets", 1, connectivity.tuples, [per_cell](std::size_t c, std::int64_t *o) {
+                *o = (static_cast<std::int64_t>(c) + 1) * per_cell;
+            });
+        out.text("      <");
+        out.text(tag);
+        out.text(">\n");
+        write_data_array(out, "        ", "connectivity", "", connectivity);
+        write_data_array(out, "        ", "offsets", "", offsets);
+        out.text("      </");
+        out.text(tag);
+        out.text(">\n");
+    };
+
+    out.text("<?xml version=\"1.0\"?>\n"
+             "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
+             "header_type=\"UInt64\">\n"
+             "  <PolyData>\n");
+    if (!piece.field_arrays.empty()) {
+        out.text("    <FieldData>\n");
+        arrays(piece.field_arrays, "      ", true);
+        out.text("    </FieldData>\n");
+    }
+    out.text("    <Piece NumberOfPoints=\"" + std::to_string(n_points) + "\" NumberOfVerts=\"" +
+             std::to_string(piece.verts.tuples) + "\" NumberOfLines=\"" +
+             std::to_string(piece.lines.tuples) + "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n");
+    out.text("      <PointData>\n");
+    arrays(piece.point_arrays, "        ", false);
+    out.text("      </PointData>\n      <CellData>\n");
+    arrays(piece.cell_arrays, "        ", false);
+    out.text("      </CellData>\n      <Points>\n");
+    write_data_array(out, "        ", "Points", " NumberOfComponents=\"3\"", piece.points);
+    out.text("      </Points>\n");
+    cells("Verts", piece.verts);
+    cells("Lines", piece.lines);
+    out.text("    </Piece>\n  </PolyData>\n</VTKFile>\n");
+    out.flush();
+}
+
+std::string vtp_string(const VtpPiece &piece) {
+    std::string out;
+    StringSink sink(out);
+    write_vtp(sink, piece);
+    return out;
+}
+
 template <class T>
-VtpBuilder::Array VtpBuilder::make_array(std::string name, int components,
-                                         std::span<const T> data) {
-    if (components < 1 || data.size() % static_cast<std::size_t>(components) != 0)
-        throw std::invalid_argument("VtpBuilder: array '" + name + "' has " +
-                                    std::to_string(data.size()) + " values, not a multiple of " +
-                                    std::to_string(components) + " components");
-    const std::size_t tuples = data.size() / static_cast<std::size_t>(components);
-    return Array{std::move(name), vtk_type_name<T>(), components, tuples,
-                 std::string(bytes_of(data))};
+VtpValues VtpBuilder::make_array(std::string name, int components, std::span<const T> data) {
+    VtpValues a = vtp_values<T>(std::move(name), components, data); // checks the components
+    // The values are copied, and the array reads the copy.
+    const auto bytes = std::make_shared<const std::string>(
+        reinterpret_cast<const char *>(data.data()), data.size_bytes());
+    const std::size_t tuple_bytes = sizeof(T) * static_cast<std::size_t>(components);
+    a.fill = [bytes, tuple_bytes](std::size_t first, std::size_t count, void *dst) {
+        std::memcpy(dst, bytes->data() + first * tuple_bytes, count * tuple_bytes);
+    };
+    return a;
 }
 
 void VtpBuilder::set_points(std::vector<double> xyz) {
@@ -189,126 +322,84 @@ void VtpBuilder::add_field_array(std::string name, std::span<const double> data)
     field_arrays_.push_back(make_array(std::move(name), 1, data));
 }
 
-std::string VtpBuilder::str() const {
-    const std::size_t n_points = point_count();
-    const std::size_t n_lines = lines_.size() / 2;
-    check_indices(verts_, n_points, "a vertex cell");
-    check_indices(lines_, n_points, "a line cell");
-    auto check_tuples = [](const std::vector<Array> &arrays, std::size_t n, const char *kind) {
-        for (const Array &a : arrays)
-            if (a.tuples != n)
-                throw std::logic_error("VtpBuilder: " + std::string(kind) + " array '" + a.name +
-                                       "' has " + std::to_string(a.tuples) + " tuples, expected " +
-                                       std::to_string(n));
-    };
-    check_tuples(point_arrays_, n_points, "point");
-    check_tuples(cell_arrays_, cell_count(), "cell");
-
-    auto append_arrays = [](std::string &out, const std::vector<Array> &arrays,
-                            std::string_view indent, bool with_tuples) {
-        for (const Array &a : arrays) {
-            std::string attributes = " NumberOfComponents=\"" + std::to_string(a.components) + "\"";
-            if (with_tuples)
-                attributes += " NumberOfTuples=\"" + std::to_string(a.tuples) + "\"";
-            append_data_array(out, indent, a.type, a.name, attributes, a.bytes);
-        }
-    };
-    // connectivity and offsets of cells with `per_cell` points each
-    auto append_cells = [](std::string &out, std::string_view tag,
-                           const std::vector<std::int64_t> &connectivity, std::size_t per_cell) {
-        if (connectivity.empty())
-            return;
-        std::vector<std::int64_t> offsets(connectivity.size() / per_cell);
-        for (std::size_t c = 0; c < offsets.size(); ++c)
-            offsets[c] = static_cast<std::int64_t>((c + 1) * per_cell);
-        out.append("      <").append(tag).append(">\n");
-        append_data_array(out, "        ", "Int64", "connectivity", "",
-                          bytes_of(std::span<const std::int64_t>(connectivity)));
-        append_data_array(out, "        ", "Int64", "offsets", "",
-                          bytes_of(std::span<const std::int64_t>(offsets)));
-        out.append("      </").append(tag).append(">\n");
-    };
-
-    std::size_t size = 1024 + data_array_size(points_.size() * sizeof(double)) +
-                       2 * data_array_size((verts_.size() + lines_.size()) * sizeof(std::int64_t));
-    for (const auto *arrays : {&point_arrays_, &cell_arrays_, &field_arrays_})
-        for (const Array &a : *arrays)
-            size += data_array_size(a.bytes.size()) + a.name.size();
-    std::string out;
-    out.reserve(size);
-    out += "<?xml version=\"1.0\"?>\n"
-           "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" "
-           "header_type=\"UInt64\">\n"
-           "  <PolyData>\n";
-    if (!field_arrays_.empty()) {
-        out += "    <FieldData>\n";
-        append_arrays(out, field_arrays_, "      ", true);
-        out += "    </FieldData>\n";
-    }
-    out += "    <Piece NumberOfPoints=\"" + std::to_string(n_points) + "\" NumberOfVerts=\"" +
-           std::to_string(verts_.size()) + "\" NumberOfLines=\"" + std::to_string(n_lines) +
-           "\" NumberOfStrips=\"0\" NumberOfPolys=\"0\">\n";
-    out += "      <PointData>\n";
-    append_arrays(out, point_arrays_, "        ", false);
-    out += "      </PointData>\n      <CellData>\n";
-    append_arrays(out, cell_arrays_, "        ", false);
-    out += "      </CellData>\n      <Points>\n";
-    append_data_array(out, "        ", "Float64", "Points", " NumberOfComponents=\"3\"",
-                      bytes_of(std::span<const double>(points_)));
-    out += "      </Points>\n";
-    append_cells(out, "Verts", verts_, 1);
-    append_cells(out, "Lines", lines_, 2);
-    out += "    </Piece>\n  </PolyData>\n</VTKFile>\n";
-    return out;
+VtpPiece VtpBuilder::piece() const {
+    VtpPiece p;
+    p.points = vtp_values<double>("Points", 3, std::span<const double>(points_));
+    p.verts = vtp_values<std::int64_t>("connectivity", 1, std::span<const std::int64_t>(verts_));
+    p.lines = vtp_values<std::int64_t>("connectivity", 2, std::span<const std::int64_t>(lines_));
+    p.point_arrays = point_arrays_;
+    p.cell_arrays = cell_arrays_;
+    p.field_arrays = field_arrays_;
+    return p;
 }
 
-VtpBuilder particles_vtp_builder(const ParticleStore &p, double time) {
-    std::vector<std::size_t> shown;
+std::string VtpBuilder::str() const {
+    check_indices(verts_, point_count(), "a vertex cell");
+    check_indices(lines_, point_count(), "a line cell");
+    return vtp_string(piece());
+}
+
+IndexList active_disks(const ParticleStore &p) {
+    std::vector<std::uint32_t> shown;
+    shown.reserve(p.size());
     for (std::size_t i = 0; i < p.size(); ++i)
         if (p.active[i] != 0)
-            shown.push_back(i);
-    const std::size_t n = shown.size();
-    std::vector<double> points(3 * n), velocity(3 * n), displacement(3 * n);
-    std::vector<double> radius(n), speed(n), disp_mag(n), rotation(n), angular_velocity(n);
-    std::vector<std::int64_t> id(n);
-    std::vector<std::uint8_t> fixed(n);
-    for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t i = shown[k];
-        const double dx = p.x[i] - p.x0[i];
-        const double dz = p.z[i] - p.z0[i];
-        points[3 * k] = p.x[i];
-        points[3 * k + 2] = p.z[i];
-        velocity[3 * k] = p.vx[i];
-        velocity[3 * k + 2] = p.vz[i];
-        displacement[3 * k] = dx;
-        displacement[3 * k + 2] = dz;
-        radius[k] = p.r[i];
-        speed[k] = std::hypot(p.vx[i], p.vz[i]);
-        disp_mag[k] = std::hypot(dx, dz);
-        rotation[k] = p.theta[i];
-        angular_velocity[k] = p.omega[i];
-        id[k] = p.id[i];
-        fixed[k] = p.fixed[i] != 0 ? 1 : 0;
-    }
-    VtpBuilder b;
-    b.set_points(std::move(points));
-    b.set_verts_all_points();
-    b.add_point_array("radius", 1, radius);
-    b.add_point_array("velocity", 3, velocity);
-    b.add_point_array("speed", 1, speed);
-    b.add_point_array("displacement", 3, displacement);
-    b.add_point_array("displacement_magnitude", 1, disp_mag);
-    b.add_point_array("rotation", 1, rotation);
-    b.add_point_array("angular_velocity", 1, angular_velocity);
-    b.add_point_array("id", 1, id);
-    b.add_point_array("fixed", 1, fixed);
-    const std::array<double, 1> time_value = {time};
-    b.add_field_array("TimeValue", time_value);
-    return b;
+            shown.push_back(static_cast<std::uint32_t>(i));
+    return std::make_shared<const std::vector<std::uint32_t>>(std::move(shown));
+}
+
+VtpValues time_value(double time) {
+    return vtp_values<double>("TimeValue", 1, 1, [time](std::size_t, double *o) { *o = time; });
+}
+
+VtpPiece particles_piece(const ParticleStore &p, double time,
+                         const std::vector<DiskValues> &extra) {
+    const IndexList shown = active_disks(p);
+    VtpPiece v;
+    v.points = indexed_values<double>("Points", 3, shown, [&p](std::size_t i, double *o) {
+        o[0] = p.x[i];
+        o[1] = 0.0;
+        o[2] = p.z[i];
+    });
+    v.verts = vtp_values<std::int64_t>(
+        "connectivity", 1, shown->size(),
+        [](std::size_t k, std::int64_t *o) { *o = static_cast<std::int64_t>(k); });
+    auto &a = v.point_arrays;
+    a.push_back(indexed_values<double>("radius", 1, shown,
+                                       [&p](std::size_t i, double *o) { *o = p.r[i]; }));
+    a.push_back(indexed_values<double>("velocity", 3, shown, [&p](std::size_t i, double *o) {
+        o[0] = p.vx[i];
+        o[1] = 0.0;
+        o[2] = p.vz[i];
+    }));
+    a.push_back(indexed_values<double>(
+        "speed", 1, shown, [&p](std::size_t i, double *o) { *o = std::hypot(p.vx[i], p.vz[i]); }));
+    a.push_back(indexed_values<double>("displacement", 3, shown, [&p](std::size_t i, double *o) {
+        o[0] = p.x[i] - p.x0[i];
+        o[1] = 0.0;
+        o[2] = p.z[i] - p.z0[i];
+    }));
+    a.push_back(
+        indexed_values<double>("displacement_magnitude", 1, shown, [&p](std::size_t i, double *o) {
+            *o = std::hypot(p.x[i] - p.x0[i], p.z[i] - p.z0[i]);
+        }));
+    a.push_back(indexed_values<double>("rotation", 1, shown,
+                                       [&p](std::size_t i, double *o) { *o = p.theta[i]; }));
+    a.push_back(indexed_values<double>("angular_velocity", 1, shown,
+                                       [&p](std::size_t i, double *o) { *o = p.omega[i]; }));
+    a.push_back(indexed_values<std::int64_t>(
+        "id", 1, shown, [&p](std::size_t i, std::int64_t *o) { *o = p.id[i]; }));
+    a.push_back(indexed_values<std::uint8_t>(
+        "fixed", 1, shown, [&p](std::size_t i, std::uint8_t *o) { *o = p.fixed[i] != 0 ? 1 : 0; }));
+    for (const auto &[name, values] : extra)
+        a.push_back(indexed_values<std::int64_t>(
+            name, 1, shown, [values = values](std::size_t i, std::int64_t *o) { *o = values[i]; }));
+    v.field_arrays.push_back(time_value(time));
+    return v;
 }
 
 std::string particles_to_vtp(const ParticleStore &p, double time) {
-    return particles_vtp_builder(p, time).str();
+    return vtp_string(particles_piece(p, time));
 }
 
 std::string pvd_collection(const std::vector<std::pair<double, std::string>> &time_and_file) {

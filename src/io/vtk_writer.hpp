@@ -1,28 +1,123 @@
 // VTK XML output for ParaView: PolyData (.vtp) frames of the disks and the .pvd collection
-// that strings frames into a time series. VtpBuilder assembles one PolyData piece (points,
-// vertex and line cells, point, cell and field arrays) in the binary base64 encoding with
-// UInt64 headers; particles_to_vtp fills it from a ParticleStore. This file returns text
-// only: writing it to disk is write_file_atomic's job, and it decides no output schedule.
+// that strings frames into a time series, in the binary base64 encoding with UInt64 headers.
+// A VtpPiece describes one PolyData piece (points, vertex and line cells, point, cell and
+// field arrays) by how each array's values are made, and write_vtp encodes it to a sink a
+// block of values at a time, so that neither the arrays nor the document are ever held
+// whole. VtpBuilder keeps its own copies of the arrays, for small documents and tests.
+// Writing the bytes to disk is the sink's job (AtomicFileWriter); this file decides no
+// output schedule.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
+#include <functional>
+#include <memory>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
 #include "core/particle_store.hpp"
+#include "io/atomic_file.hpp"
 
 namespace mdem {
 
 // Standard base64 (RFC 4648, alphabet A-Z a-z 0-9 + /, '=' padding, no line breaks).
 std::string base64_encode(std::string_view bytes);
 
-// Builds one VTK XML PolyData piece. Arrays are checked against the point and cell counts
-// when str() is called (std::logic_error on a mismatch). Cells follow VTK's order: all
-// vertex cells first, then all line cells, so a cell array has one tuple per vertex cell
-// followed by one per line cell.
+template <class T> constexpr std::string_view vtk_type_name() {
+    if constexpr (std::is_same_v<T, double>)
+        return "Float64";
+    else if constexpr (std::is_same_v<T, std::int64_t>)
+        return "Int64";
+    else {
+        static_assert(std::is_same_v<T, std::uint8_t>);
+        return "UInt8";
+    }
+}
+
+// One DataArray: its name, VTK type, components and tuples, and how its values are made.
+struct VtpValues {
+    using Fill = std::function<void(std::size_t first, std::size_t count, void *dst)>;
+    std::string name;
+    std::string_view type; // VTK type name: Float64, Int64, UInt8
+    std::size_t value_size = 8;
+    int components = 1;
+    std::size_t tuples = 0;
+    // Writes the values of tuples [first, first + count) to dst, as raw little-endian values.
+    Fill fill;
+
+    std::size_t bytes() const { return tuples * static_cast<std::size_t>(components) * value_size; }
+};
+
+// An array whose tuple k is written by tuple(k, out), `components` values of type T at out.
+template <class T, class F>
+VtpValues vtp_values(std::string name, int components, std::size_t tuples, F tuple) {
+    const auto c = static_cast<std::size_t>(components);
+    return {std::move(name),
+            vtk_type_name<T>(),
+            sizeof(T),
+            components,
+            tuples,
+            [tuple = std::move(tuple), c](std::size_t first, std::size_t count, void *dst) {
+                T *out = static_cast<T *>(dst);
+                for (std::size_t k = first; k < first + count; ++k, out += c)
+                    tuple(k, out);
+            }};
+}
+
+// An array of the given values (which must outlive the writing), `components` a tuple.
+// Throws std::invalid_argument if their number is not a multiple of components.
+template <class T>
+VtpValues vtp_values(std::string name, int components, std::span<const T> values) {
+    if (components < 1 || values.size() % static_cast<std::size_t>(components) != 0)
+        throw std::invalid_argument("VTK array '" + name + "' has " +
+                                    std::to_string(values.size()) + " values, not a multiple of " +
+                                    std::to_string(components) + " components");
+    const auto c = static_cast<std::size_t>(components);
+    return vtp_values<T>(std::move(name), components, values.size() / c,
+                         [values, c](std::size_t k, T *out) {
+                             for (std::size_t m = 0; m < c; ++m)
+                                 out[m] = values[k * c + m];
+                         });
+}
+
+// The items (disks, bonds) a piece shows, by index, shared by its arrays.
+using IndexList = std::shared_ptr<const std::vector<std::uint32_t>>;
+
+// An array whose tuple k is written by tuple((*index)[k], out).
+template <class T, class F>
+VtpValues indexed_values(std::string name, int components, IndexList index, F tuple) {
+    const std::size_t n = index->size();
+    return vtp_values<T>(std::move(name), components, n,
+                         [index = std::move(index), tuple = std::move(tuple)](
+                             std::size_t k, T *out) { tuple((*index)[k], out); });
+}
+
+// One PolyData piece. Cells follow VTK's order: all vertex cells first, then all line cells,
+// so a cell array has one tuple per vertex cell followed by one per line cell.
+struct VtpPiece {
+    VtpValues points; // Float64, 3 components: (x, y, z) of each point
+    VtpValues verts;  // Int64, 1 component: the point of each vertex cell
+    VtpValues lines;  // Int64, 2 components: the two points of each line cell
+    std::vector<VtpValues> point_arrays, cell_arrays;
+    std::vector<VtpValues> field_arrays; // whole-dataset arrays, e.g. ParaView's "TimeValue"
+
+    std::size_t point_count() const { return points.tuples; }
+    std::size_t cell_count() const { return verts.tuples + lines.tuples; }
+};
+
+// Writes the complete .vtp document of a piece. Throws std::logic_error if an array's
+// tuples do not match the point or cell count, or an array has the wrong type.
+void write_vtp(ByteSink &out, const VtpPiece &piece);
+// The document as a string.
+std::string vtp_string(const VtpPiece &piece);
+
+// Builds a piece from copies of its arrays, checked against the point and cell counts when
+// written (std::logic_error on a mismatch, or a cell naming a point that does not exist).
 class VtpBuilder {
 public:
     // Point coordinates as (x, y, z) triples.
@@ -46,32 +141,35 @@ public:
     std::size_t point_count() const { return points_.size() / 3; }
     std::size_t cell_count() const { return verts_.size() + lines_.size() / 2; }
 
+    // The piece, reading the builder's arrays (valid while the builder is).
+    VtpPiece piece() const;
     // The complete .vtp document.
     std::string str() const;
 
 private:
-    struct Array {
-        std::string name;
-        std::string_view type; // VTK type name: Float64, Int64, UInt8
-        int components;
-        std::size_t tuples;
-        std::string bytes; // raw little-endian values
-    };
     template <class T>
-    static Array make_array(std::string name, int components, std::span<const T> data);
+    static VtpValues make_array(std::string name, int components, std::span<const T> data);
 
     std::vector<double> points_;
     std::vector<std::int64_t> verts_;
     std::vector<std::int64_t> lines_;
-    std::vector<Array> point_arrays_, cell_arrays_, field_arrays_;
+    std::vector<VtpValues> point_arrays_, cell_arrays_, field_arrays_;
 };
+
+// The storage indices of the active disks of p, in order.
+IndexList active_disks(const ParticleStore &p);
+// The field array TimeValue (ParaView's time of a frame).
+VtpValues time_value(double time);
 
 // A frame of the disks at the given time: one point (x, 0, z) and one vertex cell per
 // active disk, fixed ones included (the `fixed` array tells them apart); y is the cylinder
 // axis. Point arrays: radius, velocity (3), speed, displacement (3, from x0, z0),
-// displacement_magnitude, rotation, angular_velocity, id (Int64), fixed (UInt8); field
-// array TimeValue.
-VtpBuilder particles_vtp_builder(const ParticleStore &p, double time);
+// displacement_magnitude, rotation, angular_velocity, id (Int64), fixed (UInt8), then the
+// `extra` ones, each given as one value per disk (storage index); field array TimeValue.
+// The piece reads p and the extra values, which must outlive it.
+using DiskValues = std::pair<std::string, std::span<const std::int64_t>>;
+VtpPiece particles_piece(const ParticleStore &p, double time,
+                         const std::vector<DiskValues> &extra = {});
 std::string particles_to_vtp(const ParticleStore &p, double time);
 
 // A ParaView collection (.pvd): one DataSet per (time, file name relative to the .pvd).

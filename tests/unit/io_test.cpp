@@ -485,6 +485,44 @@ TEST(Vtp, PayloadsDecodeToTheState) {
     EXPECT_EQ(decoded_array<std::int64_t>(xml, "offsets"), (std::vector<std::int64_t>{1, 2, 3}));
 }
 
+TEST(Vtp, LargePieceStreamsToTheSameValues) {
+    // Enough disks for every array to be made and encoded in many blocks.
+    ParticleStore p;
+    const std::size_t n = 100003;
+    p.reserve(n);
+    for (std::size_t i = 0; i < n; ++i)
+        p.add(0.001 * static_cast<double>(i), 1.0 / static_cast<double>(i + 1), 0.1, 2000.0,
+              static_cast<double>(i % 7), -0.5);
+    p.active[17] = 0;
+    p.fix(n - 2);
+    const std::string xml = particles_to_vtp(p, 2.5);
+    TempDir dir;
+    {
+        AtomicFileWriter out(dir / "frame.vtp");
+        write_vtp(out, particles_piece(p, 2.5));
+        out.commit();
+    }
+    EXPECT_EQ(read_text(dir / "frame.vtp"), xml);
+    std::vector<double> x, speed;
+    std::vector<std::int64_t> id;
+    std::vector<std::uint8_t> fixed;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!p.active[i])
+            continue;
+        x.insert(x.end(), {p.x[i], 0.0, p.z[i]});
+        speed.push_back(std::hypot(p.vx[i], p.vz[i]));
+        id.push_back(p.id[i]);
+        fixed.push_back(p.fixed[i]);
+    }
+    EXPECT_EQ(decoded_array<double>(xml, "Points"), x);
+    EXPECT_EQ(decoded_array<double>(xml, "speed"), speed);
+    EXPECT_EQ(decoded_array<std::int64_t>(xml, "id"), id);
+    EXPECT_EQ(decoded_array<std::uint8_t>(xml, "fixed"), fixed);
+    const auto offsets = decoded_array<std::int64_t>(xml, "offsets");
+    ASSERT_EQ(offsets.size(), n - 1);
+    EXPECT_EQ(offsets.back(), static_cast<std::int64_t>(n - 1));
+}
+
 TEST(Vtp, BuilderWritesLinesAndCellData) {
     VtpBuilder b;
     b.set_points({0, 0, 0, 1, 0, 0, 1, 0, 1});
