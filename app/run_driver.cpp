@@ -405,9 +405,11 @@ int run_command(const RunOptions &opt) {
         const double wall =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         rec.finish(w);
-        if (s.output.final_csv)
-            write_file_atomic(p.dir / "final.csv",
-                              assembly_to_csv(assembly_from_store(w.particles)));
+        if (s.output.final_csv) {
+            AtomicFileWriter out(p.dir / "final.csv");
+            write_assembly_csv(out, w.particles);
+            out.commit();
+        }
         checkpoint();
         write_summary(p, w, rec, wall, total - first + 1);
         if (opt.profile)
@@ -448,8 +450,10 @@ int pack_command(const PackOptions &opt) {
         double top = 0.0;
         for (std::size_t i = 0; i < a.size(); ++i)
             top = std::max(top, a.z[i] + a.r[i]);
-        write_file_atomic(opt.out_file, "# mdem " + std::string(mdem::version) + " packing of " +
-                                            s.path + "\n" + assembly_to_csv(a));
+        AtomicFileWriter out(opt.out_file);
+        out.write("# mdem " + std::string(mdem::version) + " packing of " + s.path + "\n");
+        write_assembly_csv(out, a);
+        out.commit();
         if (!opt.quiet)
             std::cout << "mdem: " << a.size() << " disks, top at " << fixed(top, 3) << " m, in "
                       << opt.out_file << "\n";

@@ -1,5 +1,6 @@
 // Writer and parser of the assembly CSV format (std::to_chars / std::from_chars, so the
-// text is locale-independent and round-trips exactly). Owns no file writing.
+// text is locale-independent and round-trips exactly). Owns no file writing: the text goes to
+// a sink.
 #include "io/assembly_csv.hpp"
 
 #include <array>
@@ -30,6 +31,46 @@ std::string number_text(double v) {
     std::string s;
     append_number(s, v);
     return s;
+}
+
+// The lines of the format, header first, into a sink through a small buffer; each disk is
+// checked as it is written.
+class CsvWriter {
+public:
+    explicit CsvWriter(ByteSink &out) : out_(out), buf_("x,z,r,vx,vz,omega\n") {}
+    void add(const std::array<double, 6> &row) {
+        for (std::size_t k = 0; k < row.size(); ++k) {
+            if (!std::isfinite(row[k]))
+                throw IoError("assembly_to_csv: disk " + std::to_string(disks_) +
+                              " has a non-finite " + std::string(column_names[k]));
+            if (k > 0)
+                buf_.push_back(',');
+            append_number(buf_, row[k]);
+        }
+        if (!(row[2] > 0.0))
+            throw IoError("assembly_to_csv: disk " + std::to_string(disks_) +
+                          " has a radius that is not positive");
+        buf_.push_back('\n');
+        ++disks_;
+        if (buf_.size() >= std::size_t{1} << 16) {
+            out_.write(buf_);
+            buf_.clear();
+        }
+    }
+    void finish() {
+        out_.write(buf_);
+        buf_.clear();
+    }
+
+private:
+    ByteSink &out_;
+    std::string buf_;
+    std::size_t disks_ = 0;
+};
+
+// The disks an assembly taken from a store keeps: the active ones that are not fixed.
+bool keeps(const ParticleStore &p, std::size_t i) {
+    return p.fixed[i] == 0 && p.active[i] != 0;
 }
 
 std::string_view trim(std::string_view s) {
@@ -109,29 +150,30 @@ private:
 } // namespace
 
 std::string assembly_to_csv(const Assembly &a) {
+    std::string out;
+    StringSink sink(out);
+    write_assembly_csv(sink, a);
+    return out;
+}
+
+void write_assembly_csv(ByteSink &out, const Assembly &a) {
     const std::size_t n = a.size();
     if (a.z.size() != n || a.r.size() != n || a.vx.size() != n || a.vz.size() != n ||
         a.omega.size() != n)
         throw std::invalid_argument("assembly_to_csv: the columns of the assembly differ in "
                                     "length");
-    std::string out = "x,z,r,vx,vz,omega\n";
-    out.reserve(out.size() + n * 6 * 24);
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::array<double, 6> row = {a.x[i], a.z[i], a.r[i], a.vx[i], a.vz[i], a.omega[i]};
-        for (std::size_t k = 0; k < row.size(); ++k) {
-            if (!std::isfinite(row[k]))
-                throw IoError("assembly_to_csv: disk " + std::to_string(i) + " has a non-finite " +
-                              std::string(column_names[k]));
-            if (k > 0)
-                out.push_back(',');
-            append_number(out, row[k]);
-        }
-        if (!(a.r[i] > 0.0))
-            throw IoError("assembly_to_csv: disk " + std::to_string(i) +
-                          " has a radius that is not positive");
-        out.push_back('\n');
-    }
-    return out;
+    CsvWriter csv(out);
+    for (std::size_t i = 0; i < n; ++i)
+        csv.add({a.x[i], a.z[i], a.r[i], a.vx[i], a.vz[i], a.omega[i]});
+    csv.finish();
+}
+
+void write_assembly_csv(ByteSink &out, const ParticleStore &p) {
+    CsvWriter csv(out);
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (keeps(p, i))
+            csv.add({p.x[i], p.z[i], p.r[i], p.vx[i], p.vz[i], p.omega[i]});
+    csv.finish();
 }
 
 Assembly read_assembly_csv(const std::filesystem::path &path) {
@@ -192,7 +234,7 @@ Assembly read_assembly_csv(const std::filesystem::path &path) {
 Assembly assembly_from_store(const ParticleStore &p) {
     Assembly a;
     for (std::size_t i = 0; i < p.size(); ++i)
-        if (p.fixed[i] == 0 && p.active[i] != 0)
+        if (keeps(p, i))
             a.add(p.x[i], p.z[i], p.r[i], p.vx[i], p.vz[i], p.omega[i]);
     return a;
 }

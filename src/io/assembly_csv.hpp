@@ -1,8 +1,8 @@
 // The assembly CSV format: one disk per line, columns x,z,r (required) and vx,vz,omega
 // (optional, zero when absent), SI units, numbers in shortest round-trip form so that a
 // written-then-read assembly is bit-identical. This file owns the text format and its
-// validation; it must not touch the file system for writing (callers pass the text to
-// write_file_atomic) nor decide which disks a scenario keeps.
+// validation; it must not touch the file system for writing (callers give a sink, such as
+// an AtomicFileWriter, or take the text) nor decide which disks a scenario keeps.
 #pragma once
 
 #include <cstdint>
@@ -11,6 +11,7 @@
 
 #include "core/assembly.hpp"
 #include "core/particle_store.hpp"
+#include "io/atomic_file.hpp"
 
 namespace mdem {
 
@@ -21,6 +22,10 @@ inline constexpr std::uintmax_t max_assembly_csv_bytes = std::uintmax_t{512} << 
 // finite or r is not positive (such a file could not be read back), std::invalid_argument
 // if the columns of a differ in length.
 std::string assembly_to_csv(const Assembly &a);
+// The same text into a sink, a line at a time (on an error, part of it may have been given).
+void write_assembly_csv(ByteSink &out, const Assembly &a);
+// The text of assembly_from_store(p), written straight from the store.
+void write_assembly_csv(ByteSink &out, const ParticleStore &p);
 
 // Reads an assembly CSV file. The first line that is neither blank nor a `#` comment is the
 // header: columns x,z,r required, vx,vz,omega optional, in any order, each at most once;

@@ -394,6 +394,28 @@ TEST(AssemblyCsv, FromStoreKeepsActiveMobileDisks) {
     EXPECT_EQ(a.vx, (std::vector<double>{1.0, -1.0}));
     EXPECT_EQ(a.vz, (std::vector<double>{2.0, 0.0}));
     EXPECT_EQ(a.omega, (std::vector<double>{3.0, 0.0}));
+    // Written straight from the store, the text is that of the assembly.
+    std::string text;
+    StringSink sink(text);
+    write_assembly_csv(sink, p);
+    EXPECT_EQ(text, assembly_to_csv(a));
+}
+
+TEST(AssemblyCsv, StreamedToAFileInManyBuffers) {
+    Assembly a;
+    for (int i = 0; i < 20000; ++i)
+        a.add(0.1 * i, 1.0 / (i + 1), 0.05 + 1e-6 * i, -0.5 * i, 1e-300, 3.0);
+    TempDir dir;
+    const fs::path p = dir / "big.csv";
+    {
+        AtomicFileWriter out(p);
+        write_assembly_csv(out, a);
+        out.commit();
+    }
+    EXPECT_EQ(read_text(p), assembly_to_csv(a));
+    const Assembly b = read_assembly_csv(p);
+    EXPECT_EQ(b.x, a.x);
+    EXPECT_EQ(b.vx, a.vx);
 }
 
 // ---------------------------------------------------------------- VTK
