@@ -1,5 +1,6 @@
 #include "core/bond_network.hpp"
 
+#include "core/pair_search.hpp"
 #include "core/threads.hpp"
 
 #include <algorithm>
@@ -21,17 +22,23 @@ BondLaw BondLaw::make(double kcn, double kcs, double dcr1, double dcr2, double c
 
 std::size_t BondNetwork::form(const ParticleStore &p, const BondLaw &law) {
     law_ = law;
-    search_.find(p, law.dcr1, 0.0, candidates_);
+    // A search of its own, whose memory goes when the bonds are formed (once or twice a run).
+    PairSearch search;
+    search.find(p, law.dcr1, 0.0);
     bonds_.clear();
-    for (const IndexPair &c : candidates_) {
-        if (p.fixed[c.i] || p.fixed[c.j])
-            continue; // the floor's grains are not soil
-        const double dx = p.x[c.j] - p.x[c.i];
-        const double dz = p.z[c.j] - p.z[c.i];
-        const double len = std::sqrt(dx * dx + dz * dz);
-        if (len == 0.0)
-            continue;
-        bonds_.push_back({c.i, c.j, dx, dz, len});
+    bonds_.shrink_to_fit(); // the old bonds' memory before the new
+    bonds_.reserve(search.count());
+    for (const auto &part : search.parts()) {
+        for (const IndexPair &c : part) {
+            if (p.fixed[c.i] || p.fixed[c.j])
+                continue; // the floor's grains are not soil
+            const double dx = p.x[c.j] - p.x[c.i];
+            const double dz = p.z[c.j] - p.z[c.i];
+            const double len = std::sqrt(dx * dx + dz * dz);
+            if (len == 0.0)
+                continue;
+            bonds_.push_back({c.i, c.j, dx, dz, len});
+        }
     }
     dead_.assign(bonds_.size(), 0);
     dead_count_ = 0;

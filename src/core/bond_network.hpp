@@ -6,7 +6,6 @@
 #pragma once
 
 #include "core/incidence.hpp"
-#include "core/pair_search.hpp"
 #include "core/particle_store.hpp"
 
 #include <cmath>
@@ -156,8 +155,6 @@ private:
     // since then (this step), each bond's torque b x F on the pair (N m).
     std::vector<double> theta_ref_, cos_a_, sin_a_, tq_;
     Incidence incidence_;
-    std::vector<IndexPair> candidates_;
-    PairSearch search_;
     bool formed_ = false;
     std::size_t formed_count_ = 0, tension_ = 0, shear_ = 0;
 };

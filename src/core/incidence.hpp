@@ -16,19 +16,22 @@ public:
     // Builds the table for n disks from `count` pairs whose disks are first(k), second(k).
     template <class First, class Second>
     void build(std::size_t n, std::size_t count, First first, Second second) {
-        start_.assign(n + 1, 0);
+        // Disk i's count goes to start_[i + 2]; the running sums make start_[i + 1] the start
+        // of disk i. Filling disk i advances start_[i + 1] to its end, which is the start of
+        // disk i + 1 and where it belongs; the last element is then left over.
+        start_.assign(n + 2, 0);
         for (std::size_t k = 0; k < count; ++k) {
-            ++start_[first(k) + 1];
-            ++start_[second(k) + 1];
+            ++start_[first(k) + 2];
+            ++start_[second(k) + 2];
         }
-        for (std::size_t i = 0; i < n; ++i)
+        for (std::size_t i = 1; i <= n; ++i)
             start_[i + 1] += start_[i];
-        fill_.assign(start_.begin(), start_.end() - 1);
         entry_.resize(2 * count);
         for (std::size_t k = 0; k < count; ++k) {
-            entry_[fill_[first(k)]++] = static_cast<std::uint32_t>(2 * k);
-            entry_[fill_[second(k)]++] = static_cast<std::uint32_t>(2 * k + 1);
+            entry_[start_[first(k) + 1]++] = static_cast<std::uint32_t>(2 * k);
+            entry_[start_[second(k) + 1]++] = static_cast<std::uint32_t>(2 * k + 1);
         }
+        start_.pop_back();
     }
     std::uint32_t begin(std::size_t i) const { return start_[i]; }
     std::uint32_t end(std::size_t i) const { return start_[i + 1]; }
@@ -36,7 +39,7 @@ public:
     bool built_for(std::size_t n) const { return start_.size() == n + 1; }
 
 private:
-    std::vector<std::uint32_t> start_, fill_, entry_;
+    std::vector<std::uint32_t> start_, entry_;
 };
 
 } // namespace mdem

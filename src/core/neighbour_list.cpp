@@ -29,20 +29,21 @@ void NeighbourList::rebuild(const ParticleStore &p) {
     ++rebuilds_;
     x_ref_ = p.x;
     z_ref_ = p.z;
-    search_.find(p, 1.0, skin_, found_);
+    search_.find(p, 1.0, skin_);
     std::swap(pairs_, scratch_);
-    pairs_.resize(found_.size());
+    pairs_.resize(search_.count());
     // Carry the contact history over: both lists are sorted by (i, j).
-    std::size_t k = 0;
-    for (std::size_t m = 0; m < found_.size(); ++m) {
-        const IndexPair f = found_[m];
-        PairContact &pc = pairs_[m];
-        pc = {f.i, f.j, 0.0};
-        while (k < scratch_.size() &&
-               (scratch_[k].i < f.i || (scratch_[k].i == f.i && scratch_[k].j < f.j)))
-            ++k;
-        if (k < scratch_.size() && scratch_[k].i == f.i && scratch_[k].j == f.j)
-            pc.s = scratch_[k].s;
+    std::size_t k = 0, m = 0;
+    for (const auto &part : search_.parts()) {
+        for (const IndexPair f : part) {
+            PairContact &pc = pairs_[m++];
+            pc = {f.i, f.j, 0.0};
+            while (k < scratch_.size() &&
+                   (scratch_[k].i < f.i || (scratch_[k].i == f.i && scratch_[k].j < f.j)))
+                ++k;
+            if (k < scratch_.size() && scratch_[k].i == f.i && scratch_[k].j == f.j)
+                pc.s = scratch_[k].s;
+        }
     }
     build_incidence();
 }

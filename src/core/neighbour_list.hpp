@@ -47,7 +47,6 @@ public:
 private:
     double skin_;
     std::vector<PairContact> pairs_, scratch_;
-    std::vector<IndexPair> found_;
     PairSearch search_;
     std::vector<double> x_ref_, z_ref_;
     Incidence incidence_;

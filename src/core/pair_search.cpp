@@ -8,9 +8,16 @@
 
 namespace mdem {
 
-void PairSearch::find(const ParticleStore &p, double factor, double pad,
-                      std::vector<IndexPair> &out) {
-    out.clear();
+std::size_t PairSearch::count() const {
+    std::size_t n = 0;
+    for (const auto &part : local_)
+        n += part.size();
+    return n;
+}
+
+void PairSearch::find(const ParticleStore &p, double factor, double pad) {
+    for (auto &part : local_)
+        part.clear(); // keeping their memory for the next search
     const std::size_t n = p.size();
     double xmin = 1e300, xmax = -1e300, zmin = 1e300, zmax = -1e300, rmax = 0.0;
     for (std::size_t i = 0; i < n; ++i) {
@@ -50,7 +57,7 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad,
         if (p.active[i])
             cell_items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
     // Each thread takes a contiguous range of disks and lists their pairs (i, j > i) sorted
-    // by j; the ranges are joined in order, so the list is the same for any thread count.
+    // by j; the ranges are read in order, so the list is the same for any thread count.
     const auto find_for = [&](std::size_t i, std::vector<IndexPair> &into) {
         const std::size_t first = into.size();
         const std::size_t cx = cell_of_[i] % nx, cz = cell_of_[i] / nx;
@@ -84,8 +91,6 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad,
             if (p.active[i])
                 find_for(i, mine);
     }
-    for (const auto &part : local_)
-        out.insert(out.end(), part.begin(), part.end());
 }
 
 } // namespace mdem

@@ -17,8 +17,12 @@ struct IndexPair {
 
 class PairSearch {
 public:
-    // Appends the pairs to `out` (cleared first).
-    void find(const ParticleStore &p, double factor, double pad, std::vector<IndexPair> &out);
+    // Finds the pairs, replacing those found before.
+    void find(const ParticleStore &p, double factor, double pad);
+    // The pairs found, in order, as consecutive runs (one per thread that searched): read in
+    // place, never joined into one list.
+    const std::vector<std::vector<IndexPair>> &parts() const { return local_; }
+    std::size_t count() const;
 
 private:
     std::vector<std::uint32_t> cell_start_, cell_items_, fill_, cell_of_;
