@@ -1,6 +1,7 @@
 #include "analysis/blocks.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 namespace mdem {
@@ -30,7 +31,10 @@ BlockStats find_blocks(const ParticleStore &p, const std::vector<Bond> &bonds,
             std::swap(a, c);
         parent[c] = a; // the lower index is the root: labels do not depend on bond order
     }
-    std::vector<std::size_t> size(n, 0);
+    // The disks of each piece, at its root; then, once the pieces are ranked, the rank of
+    // each counted piece at its root (none for the others): one array for both.
+    constexpr auto none = std::numeric_limits<std::uint32_t>::max();
+    std::vector<std::uint32_t> size(n, 0);
     std::size_t mobile = 0;
     for (std::size_t i = 0; i < n; ++i) {
         if (p.fixed[i] || !p.active[i])
@@ -44,18 +48,23 @@ BlockStats find_blocks(const ParticleStore &p, const std::vector<Bond> &bonds,
             roots.push_back(i);
     std::stable_sort(roots.begin(), roots.end(),
                      [&](std::uint32_t a, std::uint32_t b) { return size[a] > size[b]; });
-    std::vector<std::int64_t> rank(n, -1);
-    for (std::size_t k = 0; k < roots.size(); ++k)
-        rank[roots[k]] = static_cast<std::int64_t>(k);
     BlockStats out;
-    out.block_of.assign(n, -1);
-    for (std::size_t i = 0; i < n; ++i)
-        if (!p.fixed[i] && p.active[i])
-            out.block_of[i] = rank[root(parent, static_cast<std::uint32_t>(i))];
     out.blocks = roots.size();
     out.largest = roots.empty() ? 0 : size[roots[0]];
     out.largest_fraction =
         mobile ? static_cast<double>(out.largest) / static_cast<double>(mobile) : 0.0;
+    std::vector<std::uint32_t> &rank = size;
+    std::fill(rank.begin(), rank.end(), none);
+    for (std::size_t k = 0; k < roots.size(); ++k)
+        rank[roots[k]] = static_cast<std::uint32_t>(k);
+    out.block_of.assign(n, -1);
+    for (std::size_t i = 0; i < n; ++i) {
+        if (p.fixed[i] || !p.active[i])
+            continue;
+        const std::uint32_t r = rank[root(parent, static_cast<std::uint32_t>(i))];
+        if (r != none)
+            out.block_of[i] = r;
+    }
     return out;
 }
 
