@@ -1,4 +1,4 @@
-// Reading back the VTK files mdem writes: XML PolyData (.vtp) pieces as VtpBuilder makes
+// Reading back the VTK files mdem writes: XML PolyData (.vtp) pieces as write_vtp makes
 // them (binary base64 with UInt64 or UInt32 headers, uncompressed; ascii also read) and the
 // ParaView collections (.pvd) that list them. Enough to rebuild a frame: points, vertex and
 // line cells, named point, cell and field arrays of type Float64, Int64 or UInt8 (other

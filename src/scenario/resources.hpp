@@ -15,10 +15,11 @@ struct ResourceEstimate {
     double output_bytes = 0.0; // everything written to the run directory
 };
 
-// Bytes of memory per disk, measured on dense bonded hexagonal packings of 1e4, 1e5 and 1e6
-// disks (1750, 1830 and 1650 B; docs/guarantees.md): the particle arrays, neighbour and bond
-// lists, cell grid, the checkpoint copy and the VTK frame being encoded.
-inline constexpr double memory_bytes_per_disk = 1900.0;
+// Bytes of memory per disk, measured on dense bonded hexagonal packings of 1e5 and 1e6 disks
+// (peak resident memory over disks: 720 and 630 B; docs/guarantees.md), with a margin: the
+// particle arrays, the neighbour list and its two pair buffers, the bonds, the force and
+// incidence arrays, the cell grid. Checkpoints and VTK frames are streamed (1 MiB buffer).
+inline constexpr double memory_bytes_per_disk = 800.0;
 
 ResourceEstimate estimate_resources(const Scenario &s);
 
