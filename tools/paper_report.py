@@ -85,6 +85,12 @@ def img(name, view, t, caption):
     return f"![{caption}]({FIG}/{name}_{png})"
 
 
+def bond_figures(names, times, what=""):
+    for name in names:
+        for t in times:
+            w(img(name, "bonds", t, f"{name}{what}, intact bonds at {t} s") + "\n")
+
+
 def fmt(v, digits=1):
     return f"{v:.{digits}f}"
 
@@ -325,9 +331,7 @@ w("The cut keeps as many disks as the paper's does (the paper's banks came from 
      f"its network; we have not verified that this is the cause. ")
   + "At 800 gal both networks are destroyed within a second, as in case c.")
 w("")
-for name in ("bank45_200gal", "bank30_200gal"):
-    for t in (0.5, 4.0):
-        w(img(name, "bonds", t, f"{name}, intact bonds at {t} s") + "\n")
+bond_figures(("bank45_200gal", "bank30_200gal"), (0.5, 4.0))
 w(f"**Where we differ.** Even without shaking, both banks lose bonds once they are made "
   f"passive ({broken('bank45_0gal', 4.0):.0f} % and {broken('bank30_0gal', 4.0):.0f} % by "
   f"4 s): a slope steeper than the friction angle (11 deg) stands on its bonds' forces "
@@ -340,9 +344,7 @@ w(f"**Where we differ.** Even without shaking, both banks lose bonds once they a
   f"pieces of its network a little, and it is that turn, loading eq. 7's tangential "
   f"springs, that breaks them.")
 w("")
-for name in ("bank45", "bank30"):
-    for t in (1.0, 4.0):
-        w(img(name, "bonds", t, f"{name} at 800 gal, intact bonds at {t} s") + "\n")
+bond_figures(("bank45", "bank30"), (1.0, 4.0), " at 800 gal")
 soft, n_soft = crest_settlement("bank45_soft")
 hard, n_hard = crest_settlement("bank45_hard")
 base, _ = crest_settlement("bank45_200gal")
@@ -405,9 +407,7 @@ w(f"Without shaking both banks now stand: at most {stands:.0f} % of their bonds 
   f"case c with corotational bonds keeps {S['case_c_corot']['bonds_intact']} of its "
   f"{S['case_c_corot']['bonds_formed']} bonds at 4 s.")
 w("")
-for name in ("bank45_200gal_corot", "bank30_200gal_corot"):
-    for t in (0.5, 4.0):
-        w(img(name, "bonds", t, f"{name}, intact bonds at {t} s") + "\n")
+bond_figures(("bank45_200gal_corot", "bank30_200gal_corot"), (0.5, 4.0))
 w(img("bank45_0gal_corot", "bonds", 4.0, "bank 45 deg, corotational, no shaking, at 4 s")
   + "\n")
 soft_c, _ = crest_settlement("bank45_soft_corot")

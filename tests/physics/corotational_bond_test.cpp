@@ -108,16 +108,23 @@ TEST(CorotationalBond, TurningOneDiskIsResisted) {
 
 // A cluster of bonded disks in free space, apart from each other (no contacts), with random
 // velocities and spins.
-World free_cluster(bool corot, double dt) {
+// Free space: no gravity, no walls, bonds of the given frame formed at the start.
+WorldDef free_space(bool corot, double dt, bool breakable) {
     WorldDef def;
     def.dt = dt;
     def.gx = def.gz = 0.0;
     def.box.left = def.box.right = def.box.bottom = false;
     def.bonds = true;
     def.bond_law = corotational_law(corot);
-    def.bond_law.c_dem = 1e12; // nothing breaks
-    def.bond_law.dcr2 = 100.0;
-    World w(def);
+    if (!breakable) {
+        def.bond_law.c_dem = 1e12;
+        def.bond_law.dcr2 = 100.0;
+    }
+    return def;
+}
+
+World free_cluster(bool corot, double dt) {
+    World w(free_space(corot, dt, false));
     std::mt19937_64 rng(3);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     const double a = 0.22;
@@ -167,13 +174,7 @@ TEST(CorotationalBond, RigidlySpinningPairBreaksOnlyWithTheFixedFrame) {
     // phi reaches C_DEM.
     const double d = 0.21, w0 = 1.0, dt = 1e-5;
     for (const bool corot : {true, false}) {
-        WorldDef def;
-        def.dt = dt;
-        def.gx = def.gz = 0.0;
-        def.box.left = def.box.right = def.box.bottom = false;
-        def.bonds = true;
-        def.bond_law = corotational_law(corot);
-        World w(def);
+        World w(free_space(corot, dt, true));
         w.particles.add(1.0, 1.0, 0.1, 2000.0, 0.0, -0.5 * d * w0, w0);
         w.particles.add(1.0 + d, 1.0, 0.1, 2000.0, 0.0, 0.5 * d * w0, w0);
         w.initialise();
@@ -206,14 +207,7 @@ TEST(CorotationalBond, StabilityLimitCoversTheRotationalMode) {
     const double omega = std::sqrt(2.0 * 1.0e6 / m * (1.0 + 2.0 * rho * rho));
     const double h = 2.0 / omega;
     auto growth = [&](double dt) {
-        WorldDef def;
-        def.dt = dt;
-        def.gx = def.gz = 0.0;
-        def.box.left = def.box.right = def.box.bottom = false;
-        def.bonds = true;
-        def.bond_law = corotational_law();
-        def.bond_law.c_dem = 1e12;
-        World w(def);
+        World w(free_space(true, dt, false));
         w.particles.add(1.0, 1.0, r, 2000.0);
         w.particles.add(1.0 + d, 1.0, r, 2000.0);
         w.initialise();
@@ -227,11 +221,7 @@ TEST(CorotationalBond, StabilityLimitCoversTheRotationalMode) {
     };
     EXPECT_LT(growth(0.98 * h), 10.0);
     EXPECT_GT(growth(1.02 * h), 1e6);
-    WorldDef def;
-    def.bonds = true;
-    def.bond_law = corotational_law();
-    def.box.left = def.box.right = def.box.bottom = false;
-    World w(def);
+    World w(free_space(true, 1e-4, false));
     w.particles.add(1.0, 5.0, r, 2000.0);
     w.particles.add(1.0 + d, 5.0, r, 2000.0);
     w.initialise();
