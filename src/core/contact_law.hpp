@@ -43,7 +43,11 @@ struct ContactLaw {
     // relative velocity at the contact point along t (m/s); meff: effective mass (kg);
     // s: the tangential spring's force (N), the contact history, updated in place.
     Force evaluate(double delta, double vn, double vt, double meff, double dt, double &s) const {
-        const double sq = std::sqrt(meff);
+        return evaluate_sqrt_meff(delta, vn, vt, std::sqrt(meff), dt, s);
+    }
+    // The same with sqrt(meff) given (kept per pair by the caller).
+    Force evaluate_sqrt_meff(double delta, double vn, double vt, double sq, double dt,
+                             double &s) const {
         double fn = kn * delta - 2.0 * zeta * sqrt_kn * sq * vn;
         if (fn < 0.0)
             fn = 0.0; // no-tension joint

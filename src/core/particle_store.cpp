@@ -19,6 +19,7 @@ std::size_t ParticleStore::add(double px, double pz, double radius, double rho, 
     torque.push_back(0.0);
     r.push_back(radius);
     m.push_back(mass);
+    ++mass_version;
     inv_m.push_back(1.0 / mass);
     inv_i.push_back(2.0 / (mass * radius * radius));
     x0.push_back(px);
@@ -31,6 +32,7 @@ std::size_t ParticleStore::add(double px, double pz, double radius, double rho, 
 }
 
 void ParticleStore::fix(std::size_t i) {
+    ++mass_version;
     fixed[i] = 1;
     inv_m[i] = 0.0;
     inv_i[i] = 0.0;
@@ -38,6 +40,7 @@ void ParticleStore::fix(std::size_t i) {
 }
 
 void ParticleStore::drive(std::size_t i) {
+    ++mass_version;
     driven[i] = 1;
     inv_m[i] = 0.0;
     inv_i[i] = 0.0;

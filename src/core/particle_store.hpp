@@ -22,6 +22,10 @@ struct ParticleStore {
     std::vector<std::uint8_t> active; // 0: fell off the end of the floor, no longer simulated
     std::vector<std::uint8_t> driven; // 1: moved with the shaking base (kinematic)
 
+    // Counts the changes of any disk's mass (add, fix, drive): caches of per-pair masses
+    // compare it to know when to refresh.
+    std::uint64_t mass_version = 0;
+
     std::size_t size() const { return x.size(); }
 
     // Adds a disk of radius r (m) and density rho (kg/m^3); returns its storage index.

@@ -162,26 +162,44 @@ void World::clear_forces() {
     }
 }
 
+void World::refresh_pair_masses() {
+    const auto &p = particles;
+    const auto &pairs = nlist_.pairs();
+    pair_sqrt_meff_.resize(pairs.size());
+    const auto np = static_cast<std::ptrdiff_t>(pairs.size());
+#pragma omp parallel for schedule(static) if (parallel_worth(np))
+    for (std::ptrdiff_t kk = 0; kk < np; ++kk) {
+        const auto k = static_cast<std::size_t>(kk);
+        const double inv = p.inv_m[pairs[k].i] + p.inv_m[pairs[k].j];
+        pair_sqrt_meff_[k] = inv == 0.0 ? 0.0 : std::sqrt(1.0 / inv);
+    }
+    sqrt_meff_rebuild_ = nlist_.rebuilds();
+    sqrt_meff_masses_ = p.mass_version;
+}
+
 // Two passes, so that threads never write to the same disk: each pair's force is computed
-// once into the pair's own slot (and its history updated there), then each disk sums the
-// forces of its pairs in pair order (core/incidence.hpp).
+// once into the pair's own slot (and its history updated there; zero when the pair does not
+// touch), then each disk sums the forces of its pairs in pair order (core/incidence.hpp).
 void World::compute_contacts() {
     auto &p = particles;
     const ContactLaw &law = def_.contact;
     const double dt = def_.dt;
     auto &pairs = nlist_.pairs();
     const auto np = static_cast<std::ptrdiff_t>(pairs.size());
+    if (sqrt_meff_rebuild_ != nlist_.rebuilds() || sqrt_meff_masses_ != p.mass_version ||
+        pair_sqrt_meff_.size() != pairs.size())
+        refresh_pair_masses();
     pair_fx_.resize(pairs.size());
     pair_fz_.resize(pairs.size());
     pair_ft_.resize(pairs.size());
-    pair_on_.resize(pairs.size());
 #pragma omp parallel for schedule(static) if (parallel_worth(np))
     for (std::ptrdiff_t kk = 0; kk < np; ++kk) {
         const auto k = static_cast<std::size_t>(kk);
         PairContact &pc = pairs[k];
         const std::uint32_t i = pc.i, j = pc.j;
-        pair_on_[k] = 0;
-        if (p.inv_m[i] + p.inv_m[j] == 0.0)
+        pair_fx_[k] = pair_fz_[k] = pair_ft_[k] = 0.0;
+        const double sq = pair_sqrt_meff_[k];
+        if (sq == 0.0)
             continue; // two immovable bodies (grains, driven or lost disks): nothing to do
         const double dx = p.x[j] - p.x[i];
         const double dz = p.z[j] - p.z[i];
@@ -198,33 +216,28 @@ void World::compute_contacts() {
         const double rvz = p.vz[j] - p.vz[i];
         const double vn = rvx * f.nx + rvz * f.nz;
         const double vt = rvx * f.tx + rvz * f.tz - (p.r[i] * p.omega[i] + p.r[j] * p.omega[j]);
-        const double meff = 1.0 / (p.inv_m[i] + p.inv_m[j]);
-        const ContactLaw::Force cf = law.evaluate(delta, vn, vt, meff, dt, pc.s);
+        const ContactLaw::Force cf = law.evaluate_sqrt_meff(delta, vn, vt, sq, dt, pc.s);
         // Force on i: -fn n + ft t; on j the opposite. Torques r_i ft and r_j ft.
         pair_fx_[k] = -cf.fn * f.nx + cf.ft * f.tx;
         pair_fz_[k] = -cf.fn * f.nz + cf.ft * f.tz;
         pair_ft_[k] = cf.ft;
-        pair_on_[k] = 1;
     }
+    // A pair that does not touch adds +0.0, which leaves every sum as it was (a sum that
+    // starts at +0.0 never becomes -0.0), so the result is that of skipping it.
     const Incidence &inc = nlist_.incidence();
     const auto n = static_cast<std::ptrdiff_t>(p.size());
 #pragma omp parallel for schedule(static) if (parallel_worth(n))
     for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
+        const double ri = p.r[i];
         double fx = p.fx[i], fz = p.fz[i], tq = p.torque[i];
         for (std::uint32_t e = inc.begin(i); e < inc.end(i); ++e) {
             const std::uint32_t code = inc.entry(e);
             const std::uint32_t k = code >> 1;
-            if (!pair_on_[k])
-                continue;
-            if (code & 1U) {
-                fx -= pair_fx_[k];
-                fz -= pair_fz_[k];
-            } else {
-                fx += pair_fx_[k];
-                fz += pair_fz_[k];
-            }
-            tq += p.r[i] * pair_ft_[k];
+            const double sign = (code & 1U) ? -1.0 : 1.0; // J's side gets the opposite force
+            fx += sign * pair_fx_[k];
+            fz += sign * pair_fz_[k];
+            tq += ri * pair_ft_[k];
         }
         p.fx[i] = fx;
         p.fz[i] = fz;
@@ -378,6 +391,7 @@ WorldStateView World::state() const {
 }
 
 void World::restore(WorldState st) {
+    sqrt_meff_rebuild_ = ~std::uint64_t{0}; // the pairs' masses are computed anew
     particles = std::move(st.particles);
     nlist_.restore(std::move(st.pairs), std::move(st.x_ref), std::move(st.z_ref));
     wall_s_ = std::move(st.wall_s);

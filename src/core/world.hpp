@@ -181,7 +181,11 @@ private:
     // Each pair's force of the current step (N) and whether it touches: the first pass of
     // compute_contacts writes them, the second sums them per disk.
     std::vector<double> pair_fx_, pair_fz_, pair_ft_;
-    std::vector<std::uint8_t> pair_on_;
+    // sqrt of each pair's effective mass, for the dashpots; refreshed when the list is
+    // rebuilt or a mass changes (0 for two immovable bodies).
+    std::vector<double> pair_sqrt_meff_;
+    std::uint64_t sqrt_meff_rebuild_ = ~std::uint64_t{0}, sqrt_meff_masses_ = 0;
+    void refresh_pair_masses();
     BondNetwork bonds_;
     std::vector<CrackEvent> events_;
     std::array<bool, wall_count> wall_on_{};
