@@ -88,8 +88,10 @@ template <bool Corotational> bool BondNetwork::bond_forces(const ParticleStore &
     for (std::ptrdiff_t kk = 0; kk < nb; ++kk) {
         const auto k = static_cast<std::size_t>(kk);
         broken_[k] = 0;
-        if (dead_[k])
+        if (dead_[k]) {
+            clear_slot<Corotational>(k);
             continue;
+        }
         const Bond &b = bonds_[k];
         const double bx = p.x[b.j] - p.x[b.i]; // eq. 4
         const double bz = p.z[b.j] - p.z[b.i];
@@ -114,6 +116,8 @@ template <bool Corotational> bool BondNetwork::bond_forces(const ParticleStore &
         const bool breaks = breakable && f.broken != BreakMode::none;
         broken_[k] = breaks ? static_cast<std::uint8_t>(f.broken) : 0;
         any_broken |= breaks ? 1 : 0;
+        if (breaks)
+            clear_slot<Corotational>(k); // no force from the step it breaks on
     }
     return any_broken != 0;
 }
@@ -141,18 +145,13 @@ void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
         if (first == last)
             continue;
         double fx = p.fx[i], fz = p.fz[i], tq = p.torque[i];
+        // A broken or dead bond's slot holds zeros, which leave the sums as they were.
         for (std::uint32_t e = first; e < last; ++e) {
             const std::uint32_t code = incidence_.entry(e);
             const std::uint32_t k = code >> 1;
-            if (dead_[k] || broken_[k])
-                continue; // a broken bond exerts no force from the step it breaks on
-            if (code & 1U) {
-                fx -= fx_[k];
-                fz -= fz_[k];
-            } else {
-                fx += fx_[k];
-                fz += fz_[k];
-            }
+            const double sign = (code & 1U) ? -1.0 : 1.0; // J's side gets the opposite force
+            fx += sign * fx_[k];
+            fz += sign * fz_[k];
             if (corot)
                 tq += tq_[2 * std::size_t{k} + (code & 1U)];
         }

@@ -142,6 +142,12 @@ private:
     void compact() const;
     void set_theta_ref(const ParticleStore &p);
     template <bool Corotational> bool bond_forces(const ParticleStore &p, bool breakable);
+    // A bond that exerts nothing this step: zero force (and torques) in its slots.
+    template <bool Corotational> void clear_slot(std::size_t k) {
+        fx_[k] = fz_[k] = 0.0;
+        if constexpr (Corotational)
+            tq_[2 * k] = tq_[2 * k + 1] = 0.0;
+    }
 
     BondLaw law_;
     mutable std::vector<Bond> bonds_;
