@@ -8,8 +8,8 @@
 # right wall removed at t = 0: bench/export_lammps.cpp says how each is matched), then runs
 # the same number of steps in both codes and prints particle-steps per second and the ratio.
 # LAMMPS runs on 1 process (pinned to the same core as mdem) and on 2 MPI processes; mdem on 1
-# thread (pinned, OMP_NUM_THREADS=1) and on 2 OpenMP threads (OMP_NUM_THREADS=2; the same as 1
-# while the core is single-threaded; MDEM_THREADS_ROWS=0 skips them). The bonded mdem step is compared with
+# thread (pinned, OMP_NUM_THREADS=1) and on 2 OpenMP threads (OMP_NUM_THREADS=2;
+# MDEM_THREADS_ROWS=0 skips them). The bonded mdem step is compared with
 # unbonded LAMMPS granular, the closest LAMMPS runs here (its granular styles have no
 # breakable bond of the paper's kind).
 #
@@ -145,7 +145,7 @@ L = ["# mdem and LAMMPS granular on the same packing", "",
      "  shared with other work and the rate is low by about that factor (MPI ranks suffer most: they wait on each other)",
      "- LAMMPS granular has no breakable bond of the paper's kind: the bonded mdem step (case b) is compared",
      "  with unbonded LAMMPS granular, the closest it runs here; mdem's rows: 1 thread pinned, and 2 OpenMP",
-     "  threads when present (the same as 1 while the core is single-threaded); LAMMPS: 1 and 2 MPI processes",
+     "  threads; LAMMPS: 1 and 2 MPI processes",
      "",
      "| code | step | disks | steps | processes / threads | particle-steps/s (median) | ns/particle-step | best | CPU use | ratio mdem/LAMMPS (medians) | neighbour builds | translational KE at the end (J/m) |",
      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]

@@ -55,6 +55,26 @@ if [ "$cores" -gt 1 ]; then
         --benchmark_out="$results/step_allcores.json"
 fi
 
+# What two busy cores can give on this machine: the one-thread 1e5 unbonded step on `core`,
+# alone and while another copy of it keeps the other core busy. On a machine whose two
+# cores share one physical core (or its host's time), each copy slows down, and no thread
+# count can beat two copies' joint rate.
+rm -f "$results/step_pair.json"
+if [ "$cores" -gt 1 ]; then
+    other=$(( core == 0 ? 1 : 0 ))
+    one=(--benchmark_filter="BM_UnbondedStep/disks:100000/nthreads:1/" --benchmark_repetitions=3
+         --benchmark_report_aggregates_only=true --benchmark_format=json)
+    echo "== core $core alone, then with core $other busy"
+    alone=$(taskset -c "$core" "$bench" "${one[@]}")
+    taskset -c "$other" "$bench" "${one[@]}" --benchmark_repetitions=30 >/dev/null 2>&1 &
+    burner=$!
+    sleep 10 # its packing and warm-up, so that both time their windows together
+    shared=$(taskset -c "$core" "$bench" "${one[@]}")
+    kill "$burner" 2>/dev/null || true
+    wait "$burner" 2>/dev/null || true
+    printf '{"alone": %s, "shared": %s}\n' "$alone" "$shared" > "$results/step_pair.json"
+fi
+
 echo "== the paper's case b: mdem run examples/cliff_modified.toml --profile -q (core $core)"
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
@@ -130,8 +150,17 @@ L.append("  to N disks; Table 1, dt = 2e-4 s; right wall removed at t = 0 (bench
 L.append("- each row: the median of the repetitions of 200-step windows after a 0.1 s warm-up")
 L.append("  (bench/step_benchmark.cpp); cv = coefficient of variation over the repetitions; CPU/wall below")
 L.append("  100 % means the core was shared with other work (the rate is low by about that factor)")
-L.append("- the core is single-threaded: the all-core rows time the same single thread, unpinned (it may run on")
-L.append("  the slower core), until the core has threads")
+L.append(f"- the all-core rows run {cores} OpenMP threads, unpinned; results are bit-identical for any count")
+pair_path = os.path.join(results, "step_pair.json")
+if os.path.exists(pair_path):
+    with open(pair_path) as f:
+        pair = json.load(f)
+    def median_rate(d):
+        return next(b["items_per_second"] for b in d["benchmarks"] if b.get("aggregate_name") == "median")
+    a, s_ = median_rate(pair["alone"]), median_rate(pair["shared"])
+    L.append(f"- what two busy cores give here: the one-thread 1e5 unbonded step on core {core} runs at "
+             f"{a / 1e6:.2f} M/s alone and {s_ / 1e6:.2f} M/s ({100 * s_ / a:.0f} %) while another copy keeps the other")
+    L.append(f"  core busy, so two threads can reach at most about {2 * s_ / a:.2f}x one thread on this machine")
 L.append("")
 L.append("| disks | step | threads | particle-steps/s (median) | ns/particle-step | cv | CPU/wall | bytes/disk | contacts/disk | bonds/disk | rebuilds/1000 steps | breaks/step |")
 L.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
