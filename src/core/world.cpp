@@ -245,6 +245,27 @@ void World::compute_contacts() {
     }
 }
 
+// The disks within reach of a wall until the list is next found: those whose gap to the
+// left or right wall, or to the floor, is below r + 2 skin now. Until the neighbour list is
+// rebuilt no disk moves more than skin/2 from where it was at the last rebuild, so less
+// than a skin from here, and the walls are found again when they have moved half a skin.
+void World::find_disks_near_walls() {
+    const auto &p = particles;
+    const double u = base_u_, reach = 2.0 * nlist_.skin();
+    const double x_right = def_.box.width + u;
+    wall_near_.clear();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        if (p.fixed[i] || p.driven[i])
+            continue;
+        const double r = p.r[i] + reach;
+        if (p.x[i] - u < r || x_right - p.x[i] < r || p.z[i] < r)
+            wall_near_.push_back(static_cast<std::uint32_t>(i));
+    }
+    wall_near_rebuild_ = nlist_.rebuilds();
+    wall_near_n_ = p.size();
+    wall_near_u_ = u;
+}
+
 void World::compute_walls() {
     auto &p = particles;
     const ContactLaw &law = def_.contact;
@@ -254,15 +275,22 @@ void World::compute_walls() {
     const double x_right = def_.box.width + u;
     const double floor_end = def_.box.width + def_.box.floor_length + u;
     const double top = def_.box.height;
-    for (std::size_t w = 0; w < wall_count; ++w)
-        if (!wall_on_[w])
+    for (std::size_t w = 0; w < wall_count; ++w) {
+        if (!wall_on_[w] && !wall_s_clear_[w])
             std::fill(wall_s_[w].begin(), wall_s_[w].end(), 0.0);
-            // One pass over the disks (one thread barrier), the walls in a fixed order in each.
-#pragma omp parallel for schedule(static) if (parallel_worth(static_cast <std::ptrdiff_t>(n)))
-    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
+        wall_s_clear_[w] = !wall_on_[w];
+    }
+    if (wall_near_rebuild_ != nlist_.rebuilds() || wall_near_n_ != n ||
+        std::abs(u - wall_near_u_) > 0.5 * nlist_.skin())
+        find_disks_near_walls();
+    // One pass over the disks that can reach a wall (one thread barrier), the walls in a
+    // fixed order in each. Any other disk is out of reach, its histories zero already.
+    const auto nn = static_cast<std::ptrdiff_t>(wall_near_.size());
+#pragma omp parallel for schedule(static) if (parallel_worth(nn))
+    for (std::ptrdiff_t ii = 0; ii < nn; ++ii) {
+        const std::size_t i = wall_near_[static_cast<std::size_t>(ii)];
         if (p.fixed[i] || p.driven[i])
-            continue;
+            continue; // lost or driven since the list was found
         for (std::size_t w = 0; w < wall_count; ++w) {
             if (!wall_on_[w])
                 continue;
@@ -392,6 +420,8 @@ WorldStateView World::state() const {
 
 void World::restore(WorldState st) {
     sqrt_meff_rebuild_ = ~std::uint64_t{0}; // the pairs' masses are computed anew
+    wall_near_rebuild_ = ~std::uint64_t{0}; // and the disks near the walls found again
+    wall_s_clear_ = {};
     particles = std::move(st.particles);
     nlist_.restore(std::move(st.pairs), std::move(st.x_ref), std::move(st.z_ref));
     wall_s_ = std::move(st.wall_s);

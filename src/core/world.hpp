@@ -191,6 +191,13 @@ private:
     std::array<bool, wall_count> wall_on_{};
     // Tangential spring force of each disk against each wall (N), the wall contact history.
     std::array<std::vector<double>, wall_count> wall_s_;
+    std::array<bool, wall_count> wall_s_clear_{}; // an inactive wall's history is all zero
+    // The disks that can touch a wall before the list is found again (ascending).
+    std::vector<std::uint32_t> wall_near_;
+    std::uint64_t wall_near_rebuild_ = ~std::uint64_t{0};
+    std::size_t wall_near_n_ = 0;
+    double wall_near_u_ = 0.0;
+    void find_disks_near_walls();
     double time_ = 0.0;
     double base_u_ = 0.0, base_v_ = 0.0, base_a_ = 0.0; // at time_
     bool moves_base_ = false;
