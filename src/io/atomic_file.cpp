@@ -51,6 +51,8 @@ void AtomicFileWriter::fail(std::string_view what, int err) {
 void AtomicFileWriter::write(std::string_view bytes) {
     if (fd_ < 0)
         throw IoError("cannot write '" + path_.string() + "': the file is already closed");
+    if (bytes.empty())
+        return; // an empty view may have no data pointer at all
     size_ += bytes.size();
     if (used_ + bytes.size() > buffer_size) {
         flush();

@@ -83,6 +83,8 @@ public:
         flush_if_full();
     }
     void base64(std::string_view bytes) {
+        if (bytes.empty())
+            return; // an empty view may have no data pointer at all
         if (carried_ > 0) {
             const std::size_t take = std::min(3 - carried_, bytes.size());
             std::memcpy(carry_.data() + carried_, bytes.data(), take);
@@ -99,7 +101,8 @@ public:
             flush_if_full();
         }
         carried_ = bytes.size() - whole;
-        std::memcpy(carry_.data(), bytes.data() + whole, carried_);
+        if (carried_ > 0)
+            std::memcpy(carry_.data(), bytes.data() + whole, carried_);
     }
     // Ends a base64 stream: its last bytes, padded.
     void end_base64() {
@@ -269,7 +272,8 @@ VtpValues VtpBuilder::make_array(std::string name, int components, std::span<con
         reinterpret_cast<const char *>(data.data()), data.size_bytes());
     const std::size_t tuple_bytes = sizeof(T) * static_cast<std::size_t>(components);
     a.fill = [bytes, tuple_bytes](std::size_t first, std::size_t count, void *dst) {
-        std::memcpy(dst, bytes->data() + first * tuple_bytes, count * tuple_bytes);
+        if (count > 0)
+            std::memcpy(dst, bytes->data() + first * tuple_bytes, count * tuple_bytes);
     };
     return a;
 }
