@@ -35,6 +35,7 @@ struct RenderOptionsCli {
     int width = 1600;
     std::string out_dir; // empty: RUN_DIR/figures
     double threshold = 0.0;
+    std::string crack_class = "criterion";
     double fps = 0.0;
     std::string name; // case name in titles; empty: the run directory's name
     bool quiet = false;
@@ -189,7 +190,8 @@ int render_command(const RenderOptionsCli &o) {
             name = (ec ? run : abs).filename().string();
         }
         const RenderScene scene = scene_from(s, name);
-        const RenderOptions ro = run_options(frames, scene, o.width, o.threshold);
+        RenderOptions ro = run_options(frames, scene, o.width, o.threshold);
+        ro.cracks_by_state = o.crack_class == "state";
         const fs::path out = o.out_dir.empty() ? run / "figures" : fs::path(o.out_dir);
         fs::create_directories(out, ec);
         if (ec)
@@ -259,6 +261,12 @@ CLI::App *add_render_command(CLI::App &cli, int &exit_code) {
         cmd->add_option("--threshold", opt->threshold,
                         "Displacement view: a disk is shaded when it moved more than this, m "
                         "(default: half the mean radius)");
+    cmd->add_option("--crack-class", opt->crack_class,
+                    "Crack map: thin tension and bold shear cracks by the criterion that broke "
+                    "the bond (criterion, as the paper's Fig. 9), or thin where the bond was "
+                    "stretched when it broke and bold where compressed (state)")
+        ->check(CLI::IsMember({"criterion", "state"}))
+        ->capture_default_str();
     opt->fps_opt =
         cmd->add_option("--fps", opt->fps, "Animation frames per second (default: real time)");
     cmd->add_option("--name", opt->name,

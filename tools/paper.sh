@@ -75,6 +75,11 @@ render bank30_200gal "bank 30 deg (200 gal)" 0.5,1,4 bonds,displacement
 render bank45_soft "bank 45 deg, soft (k halved, 200 gal)" 4 displacement
 render bank45_hard "bank 45 deg, hard (k doubled, 200 gal)" 4 displacement
 render case_b_dcr1005 "case b, DCR2 = 1.005" 1 cracks
+# Case b's cracks classed by the bond's state when it broke (stretched thin, compressed bold).
+echo "== render case_b: cracks by state at 0.2,1"
+rm -rf "$out/case_b_state"
+"$mdem" render "$out/case_b" --times 0.2,1 --views cracks --crack-class state \
+    --name "case b, by the bond's state" -o "$out/case_b_state/figures" -q
 render case_b_corot "case b, corotational bonds" 0.2,1 cracks
 render bank45_200gal_corot "bank 45 deg, corotational (200 gal)" 0.5,4 bonds,displacement
 render bank30_200gal_corot "bank 30 deg, corotational (200 gal)" 0.5,4 bonds,displacement

@@ -251,8 +251,11 @@ w(f"**What the bonds were doing when they broke.** Of the {sb} shear cracks, {st
   f"conclusion describes (\"destroyed by the concentrated tensile force due to the "
   f"relative movement between two clusters\"). By the criterion that broke them, though, "
   f"they are shear cracks (the stretch stayed far below DCR2), and that is how our "
-  f"crack maps draw them. The paper does not say which of the two it counted.")
+  f"crack maps draw them. The paper does not say which of the two it counted. Drawn by "
+  f"the bond's state (`mdem render --crack-class state`: thin where the bond was "
+  f"stretched, bold where compressed), the map of case b at 1 s:")
 w("")
+w(img("case_b_state", "cracks", 1.0, "case b, cracks by the bond's state at 1 s") + "\n")
 
 # Case c
 c = S["case_c"]

@@ -337,7 +337,7 @@ private:
         cairo_t *cr = c_.cr();
         const double half = f_.mean_radius() > 0.0 ? f_.mean_radius() : 0.05; // one diameter
         for (const CrackEvent &c : marks_) {
-            if (c.mode != mode)
+            if (crack_class(c, o_.cracks_by_state) != mode)
                 continue;
             const double n = std::hypot(c.nx, c.nz);
             if (!(n > 0.0))
@@ -523,14 +523,16 @@ private:
     void cracks_legend(double x) {
         std::size_t tension = 0, shear = 0;
         for (const CrackEvent &c : f_.cracks)
-            ++(c.mode == BreakMode::shear ? shear : tension);
-        x = item(x, "tension crack (" + std::to_string(tension) + ")",
+            ++(crack_class(c, o_.cracks_by_state) == BreakMode::shear ? shear : tension);
+        const bool state = o_.cracks_by_state;
+        x = item(x,
+                 (state ? "broken stretched (" : "tension crack (") + std::to_string(tension) + ")",
                  [&](double sx, double sy, double w) {
                      c_.colour(palette::tension);
                      c_.line_width(tension_line_width(o_.width));
                      c_.line(sx, sy, sx + w, sy);
                  });
-        x = item(x, "shear crack (" + std::to_string(shear) + ")",
+        x = item(x, (state ? "broken compressed (" : "shear crack (") + std::to_string(shear) + ")",
                  [&](double sx, double sy, double w) {
                      c_.colour(palette::shear);
                      c_.line_width(shear_line_width(o_.width));
@@ -637,6 +639,12 @@ std::vector<CrackEvent> crack_marks(const RenderFrame &frame, bool at_break) {
         }
     }
     return out;
+}
+
+BreakMode crack_class(const CrackEvent &c, bool by_state) {
+    if (!by_state)
+        return c.mode;
+    return c.mode == BreakMode::tension || c.strain >= 0.0 ? BreakMode::tension : BreakMode::shear;
 }
 
 double tension_line_width(int width) {

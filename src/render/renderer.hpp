@@ -71,7 +71,14 @@ struct RenderOptions {
     // Crack map: draw each crack where its pair broke (cracks.csv's x, z, nx, nz) instead
     // of between the pair's current places (the default: cracks move with the soil).
     bool cracks_at_break = false;
+    // Crack map: thin and bold by the criterion that broke the bond (eq. 14 tension, eqs.
+    // 15-16 shear: the paper's Fig. 9), or by the bond's state when it broke (thin:
+    // stretched, eq. 14 or 16; bold: compressed, eq. 15).
+    bool cracks_by_state = false;
 };
+
+// How the crack map classes a crack: as drawn thin (tension) or bold (shear).
+BreakMode crack_class(const CrackEvent &c, bool by_state);
 
 // The default displacement threshold: half the mean radius, to two significant digits
 // (0.0495 m gives 0.05 m).

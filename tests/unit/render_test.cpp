@@ -289,6 +289,39 @@ TEST(Render, CracksViewDrawsShearBoldAndTensionThin) {
     EXPECT_GT(dark_pixels_along(png, g, 1.65, z - 0.09, 1.65, z + 0.09), 60);
 }
 
+TEST(Render, CracksByStateDrawAStretchedShearBreakThin) {
+    // A shear break of a stretched bond (eq. 16) is bold by criterion, thin by state; a
+    // compressed one (eq. 15) bold either way; a tension break thin either way.
+    CrackEvent c{};
+    c.mode = BreakMode::shear;
+    c.strain = 0.004;
+    EXPECT_EQ(crack_class(c, false), BreakMode::shear);
+    EXPECT_EQ(crack_class(c, true), BreakMode::tension);
+    c.strain = -0.001;
+    EXPECT_EQ(crack_class(c, true), BreakMode::shear);
+    c.mode = BreakMode::tension;
+    c.strain = 0.021;
+    EXPECT_EQ(crack_class(c, false), BreakMode::tension);
+    EXPECT_EQ(crack_class(c, true), BreakMode::tension);
+
+    TempDir dir;
+    RenderFrame f = synthetic_frame();
+    f.cracks[1].strain = 0.003; // the shear crack between disks 4 and 5, stretched
+    const RenderScene scene = synthetic_scene();
+    RenderOptions o = run_options(std::span<const RenderFrame>(&f, 1), scene, 1600);
+    const PictureGeometry g = picture_geometry(f, scene, o);
+    const double z = f.z[0];
+    render_view(f, View::cracks, scene, o, dir / "criterion.png");
+    o.cracks_by_state = true;
+    render_view(f, View::cracks, scene, o, dir / "state.png");
+    Png by_criterion(dir / "criterion.png"), by_state(dir / "state.png");
+    ASSERT_TRUE(by_criterion.ok());
+    ASSERT_TRUE(by_state.ok());
+    EXPECT_GE(dark_pixels_along(by_criterion, g, 1.65 - 0.035, z, 1.65 + 0.035, z), 3);
+    EXPECT_LE(dark_pixels_along(by_state, g, 1.65 - 0.035, z, 1.65 + 0.035, z), 3);
+    EXPECT_TRUE(Png::near(by_state.at(g.px(1.65), g.py(z)), palette::tension, 10));
+}
+
 TEST(Render, CracksMoveWithTheirPairUnlessAskedOtherwise) {
     RenderFrame f = synthetic_frame();
     f.cracks[0].x = 5.0; // where it broke, far from where the pair is now
