@@ -41,6 +41,9 @@ run case_b_c1500 cliff_modified --set bonds.cohesion=1500
 run case_b_c2000 cliff_modified --set bonds.cohesion=2000
 run case_b_dcr1010 cliff_modified --set bonds.dcr2=1.01
 run case_b_dcr1005 cliff_modified --set bonds.dcr2=1.005
+# Case c at weaker shaking: where Table 1's network starts to survive the input.
+run case_c_200gal cliff_earthquake --set shaking.amplitude=2
+run case_c_400gal cliff_earthquake --set shaking.amplitude=4
 # The same studies with corotational bonds (bonds.frame): the option beside the paper's law
 # in which a rigid rotation of a piece of the network loads none of its bonds.
 corot=(--set bonds.frame=corotational)

@@ -118,7 +118,7 @@ cases = {
 paper_angle = {"case_a": "15", "case_b": "15", "case_c": "15", "bank45": "-", "bank30": "-"}
 STUDIES = ["bank45_soft", "bank45_hard", "case_b_c1500", "case_b_c2000", "case_b_dcr1010",
            "case_b_dcr1005", "bank45_0gal", "bank30_0gal", "bank45_200gal", "bank30_200gal",
-           "case_b_corot", "case_c_corot", "bank45_0gal_corot", "bank30_0gal_corot",
+           "case_c_200gal", "case_c_400gal", "case_b_corot", "case_c_corot", "bank45_0gal_corot", "bank30_0gal_corot",
            "bank45_200gal_corot", "bank30_200gal_corot", "bank45_corot", "bank30_corot",
            "bank45_soft_corot", "bank45_hard_corot"]
 S = {name: summary(name) for name in list(cases) + STUDIES}
@@ -280,7 +280,18 @@ w(f"**Where we differ.** In the paper's Fig. 10 most of the network still stands
   f"1600 kg/m^3 asks for a shear stress of about 1600 x 3 x 8 = 38 kPa at its foot, about "
   f"7.7 kN on a bond 0.2 m apart, eight times C_DEM; Table 1's bonds cannot carry it, "
   f"whatever the input. The paper's figures suggest a weaker input, a stronger network, "
-  f"or an input applied differently (it says only \"input from the bottom of the model\").")
+  f"or an input applied differently (it says only \"input from the bottom of the model\"). "
+  f"Weaker shaking, everything else equal:")
+w("")
+w("| case c at | intact bonds at 1 s | at 2 s | at 4 s | blocks at 4 s | largest block | "
+  "displaced (> 0.05 m) |")
+w("| --- | --- | --- | --- | --- | --- | --- |")
+for name, label in (("case_c_200gal", "200 gal"), ("case_c_400gal", "400 gal"),
+                    ("case_c", "800 gal (the paper's)")):
+    s_ = S[name]
+    w(f"| {label} | {int(at(T[name], 1.0, 'bonds_intact'))} | "
+      f"{int(at(T[name], 2.0, 'bonds_intact'))} | {s_['bonds_intact']} | {s_['blocks']} | "
+      f"{100 * s_['largest_block_fraction']:.0f} % | {100 * s_['displaced_fraction']:.0f} % |")
 w("")
 
 # Fig. 11
