@@ -119,7 +119,6 @@ public:
         return bonds_;
     }
     const BondLaw &law() const { return law_; }
-    void set_law(const BondLaw &law) { law_ = law; }
     bool formed() const { return formed_; }
     std::size_t formed_count() const { return formed_count_; }
     std::size_t tension_breaks() const { return tension_; }

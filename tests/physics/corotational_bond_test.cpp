@@ -10,6 +10,7 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 namespace mdem {
 namespace {
@@ -226,6 +227,22 @@ TEST(CorotationalBond, StabilityLimitCoversTheRotationalMode) {
     w.particles.add(1.0 + d, 5.0, r, 2000.0);
     w.initialise();
     EXPECT_LT(stability_limit(w).dt, h);
+}
+
+TEST(CorotationalBond, StateWithoutReferenceRotationsIsRefused) {
+    // A state saved with the paper's frame carries no reference rotations; a corotational
+    // world must refuse it rather than read past them.
+    World w(free_space(true, 1e-4, false));
+    w.particles.add(1.0, 1.0, 0.1, 2000.0);
+    w.particles.add(1.21, 1.0, 0.1, 2000.0);
+    w.initialise();
+    WorldState st;
+    st.particles = w.particles;
+    st.bonds_formed = true;
+    st.bonds = w.bonds().bonds();
+    EXPECT_THROW(w.restore(st), std::invalid_argument);
+    st.bond_theta_ref = w.bonds().theta_ref();
+    EXPECT_NO_THROW(w.restore(st));
 }
 
 } // namespace
