@@ -326,9 +326,10 @@ for a_ in ("45", "30"):
     w(f"| {a_} deg | {S[n]['particles']} of {cliff_disks} "
       f"({100 * S[n]['particles'] / cliff_disks:.0f} %) | {paper_keep[a_]} | " + " | ".join(cells) + " |")
 w("")
-def compare(t):
-    pairs = [(broken(f"bank45{v}", t), broken(f"bank30{v}", t)) for v in ("_0gal", "_200gal", "")]
-    return pairs
+def compare(t, frame=""):
+    """(45 deg, 30 deg) bonds broken by t, without shaking, at 200 gal and at 800 gal."""
+    return [(broken(f"bank45{v}{frame}", t), broken(f"bank30{v}{frame}", t))
+            for v in ("_0gal", "_200gal", "")]
 early, late = compare(1.0), compare(4.0)
 sooner = all(a45 > a30 for a45, a30 in early[:2])
 more = all(a45 > a30 for a45, a30 in late[:2])
@@ -409,16 +410,24 @@ for a_ in ("45", "30"):
     w(f"| {a_} deg | " + " | ".join(cells)
       + f" | {crest_settlement(f'{n}_200gal_corot')[0]:.3f} |")
 w("")
-c_early = [(broken(f"bank45{v}", t), broken(f"bank30{v}", t))
-           for t in (1.0, 4.0) for v in ("_200gal_corot",)]
-stands = max(broken("bank45_0gal_corot", 4.0), broken("bank30_0gal_corot", 4.0))
-w(f"Without shaking both banks now stand: at most {stands:.0f} % of their bonds break by "
-  f"4 s, against {broken('bank45_0gal', 4.0):.0f} % with the paper's law. Under 200 gal "
-  f"the 45 deg bank breaks sooner and more than the 30 deg one, as in the paper: "
-  f"{c_early[0][0]:.0f} % against {c_early[0][1]:.0f} % at 1 s, {c_early[1][0]:.0f} % "
-  f"against {c_early[1][1]:.0f} % at 4 s. At 800 gal both networks are still destroyed, "
-  f"for the reason given for case c, which is a matter of strength, not of rotation: "
-  f"case c with corotational bonds keeps {S['case_c_corot']['bonds_intact']} of its "
+c_early, c_late = compare(1.0, "_corot")[1], compare(4.0, "_corot")[1]  # 200 gal
+stands = max(compare(4.0, "_corot")[0])
+w((f"Without shaking both banks now stand: at most {stands:.0f} % of their bonds break by "
+   if stands < 5.0 else
+   f"**Even so, the banks do not stand without shaking**: up to {stands:.0f} % of their "
+   f"bonds break by ")
+  + f"4 s, against {broken('bank45_0gal', 4.0):.0f} % with the paper's law. Under 200 gal "
+  + ("the 45 deg bank breaks sooner and more than the 30 deg one, as in the paper: "
+     if c_early[0] > c_early[1] and c_late[0] > c_late[1] else
+     "**the 45 deg bank does not break both sooner and more than the 30 deg one**: ")
+  + f"{c_early[0]:.0f} % against {c_early[1]:.0f} % at 1 s, {c_late[0]:.0f} % "
+  f"against {c_late[1]:.0f} % at 4 s. "
+  + (f"At 800 gal both networks are still destroyed ({min(compare(4.0, '_corot')[2]):.0f} % "
+     f"or more of the bonds), for the reason given for case c, which is a matter of "
+     f"strength, not of rotation: " if min(compare(4.0, "_corot")[2]) > 90.0 else
+     f"At 800 gal they lose {compare(4.0, '_corot')[2][0]:.0f} % and "
+     f"{compare(4.0, '_corot')[2][1]:.0f} % of their bonds; ")
+  + f"case c with corotational bonds keeps {S['case_c_corot']['bonds_intact']} of its "
   f"{S['case_c_corot']['bonds_formed']} bonds at 4 s.")
 w("")
 bond_figures(("bank45_200gal_corot", "bank30_200gal_corot"), (0.5, 4.0))
