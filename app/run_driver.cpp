@@ -252,7 +252,12 @@ int prepare_resume(const RunOptions &opt, Prepared &p) {
         p.scenario = load_scenario((p.dir / "scenario.toml").string());
         Checkpoint c = load_checkpoint(ckpt, std::string(mdem::version));
         p.world.emplace(world_def(p.scenario));
-        p.world->restore(std::move(c.world));
+        try {
+            p.world->restore(std::move(c.world));
+        } catch (const std::invalid_argument &e) {
+            throw ScenarioError(ckpt.string() + ": does not fit " +
+                                (p.dir / "scenario.toml").string() + ": " + e.what());
+        }
         p.recorder_state = std::move(c.extra);
         p.stability_limit = stability_limit(*p.world).dt;
         if (fs::exists(p.dir / "summary.json"))

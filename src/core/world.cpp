@@ -422,8 +422,8 @@ void World::restore(WorldState st) {
     if (st.bonds_formed && def_.bond_law.corotational &&
         st.bond_theta_ref.size() != st.particles.size())
         throw std::invalid_argument(
-            "the saved state has no reference rotations for corotational bonds (was it "
-            "written with bonds.frame = \"fixed\"?)");
+            "bonds.frame: the saved state has no reference rotations for corotational bonds "
+            "(was it written with bonds.frame = \"fixed\"?)");
     sqrt_meff_rebuild_ = ~std::uint64_t{0}; // the pairs' masses are computed anew
     wall_near_rebuild_ = ~std::uint64_t{0}; // and the disks near the walls found again
     wall_s_clear_ = {};

@@ -128,6 +128,14 @@ resume)
     [ $? -eq 4 ] || fail "--stop-at exit code, corotational"
     "$mdem" run --resume "$work/cpart" -q || fail "resume, corotational"
     same_run "$work/cfull" "$work/cpart"
+    # A checkpoint of the paper's frame under a scenario edited to corotational: refused.
+    "$mdem" run "$eq" -o "$work/fpart" -q "${short[@]}" --stop-at 0.33 2>/dev/null
+    sed -i 's/^frame = "fixed"/frame = "corotational"/' "$work/fpart/scenario.toml"
+    before=$(ls -l --time-style=full-iso "$work/fpart")
+    out=$("$mdem" run --resume "$work/fpart" 2>&1); rc=$?
+    [ $rc -eq 2 ] && grep -q "checkpoint.bin: .*bonds.frame" <<<"$out" ||
+        fail "resumed a fixed-frame checkpoint as corotational ($rc): $out"
+    [ "$(ls -l --time-style=full-iso "$work/fpart")" = "$before" ] || fail "refused resume wrote"
     # A real SIGTERM in the middle of a run: checkpoint, outputs, exit 128 + 15; resumable.
     "$mdem" run "$eq" -o "$work/sig" -q "${short[@]}" --set run.duration=3 &
     pid=$!
