@@ -58,38 +58,61 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad) {
             cell_items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
     // Each thread takes a contiguous range of disks and lists their pairs (i, j > i) sorted
     // by j; the ranges are read in order, so the list is the same for any thread count.
-    const auto find_for = [&](std::size_t i, std::vector<IndexPair> &into) {
-        const std::size_t first = into.size();
+    // The cells of one row of the 3 x 3 block around a disk are consecutive, so their disks
+    // are one run of cell_items_: three runs to scan. Every candidate goes through the same
+    // arithmetic and is kept by moving the end of the list (whether a candidate is kept is
+    // a coin toss for a branch predictor).
+    const auto find_for = [&](std::size_t i, std::vector<IndexPair> &into,
+                              std::vector<IndexPair> &candidates) {
         const std::size_t cx = cell_of_[i] % nx, cz = cell_of_[i] / nx;
-        for (std::size_t bz = (cz > 0 ? cz - 1 : 0); bz <= std::min(cz + 1, nz - 1); ++bz) {
-            for (std::size_t bx = (cx > 0 ? cx - 1 : 0); bx <= std::min(cx + 1, nx - 1); ++bx) {
-                const std::size_t b = bz * nx + bx;
-                for (std::uint32_t k = cell_start_[b]; k < cell_start_[b + 1]; ++k) {
-                    const std::uint32_t j = cell_items_[k];
-                    if (j <= i || (p.fixed[i] && p.fixed[j]))
-                        continue;
-                    const double dx = p.x[j] - p.x[i];
-                    const double dz = p.z[j] - p.z[i];
-                    const double reach = factor * (p.r[i] + p.r[j]) + pad;
-                    if (dx * dx + dz * dz <= reach * reach)
-                        into.push_back({static_cast<std::uint32_t>(i), j});
-                }
+        const std::size_t x_lo = cx > 0 ? cx - 1 : 0, x_hi = std::min(cx + 1, nx - 1);
+        const std::size_t z_lo = cz > 0 ? cz - 1 : 0, z_hi = std::min(cz + 1, nz - 1);
+        std::size_t most = 0;
+        for (std::size_t bz = z_lo; bz <= z_hi; ++bz)
+            most += cell_start_[bz * nx + x_hi + 1] - cell_start_[bz * nx + x_lo];
+        if (candidates.size() < most)
+            candidates.resize(most);
+        IndexPair *out = candidates.data();
+        std::size_t kept = 0;
+        const auto ii = static_cast<std::uint32_t>(i);
+        const double xi = p.x[i], zi = p.z[i], ri = p.r[i];
+        const bool fixed_i = p.fixed[i] != 0;
+        for (std::size_t bz = z_lo; bz <= z_hi; ++bz) {
+            const std::uint32_t end = cell_start_[bz * nx + x_hi + 1];
+            for (std::uint32_t k = cell_start_[bz * nx + x_lo]; k < end; ++k) {
+                const std::uint32_t j = cell_items_[k];
+                const double dx = p.x[j] - xi;
+                const double dz = p.z[j] - zi;
+                const double reach = factor * (ri + p.r[j]) + pad;
+                const bool keep = (j > ii) & !(fixed_i & (p.fixed[j] != 0)) &
+                                  (dx * dx + dz * dz <= reach * reach);
+                out[kept] = {ii, j};
+                kept += keep ? 1 : 0;
             }
         }
-        std::sort(into.begin() + static_cast<std::ptrdiff_t>(first), into.end(),
-                  [](const IndexPair &a, const IndexPair &c) { return a.j < c.j; });
+        // Sorted by j: a handful of pairs, an insertion sort.
+        for (std::size_t a = 1; a < kept; ++a) {
+            const IndexPair v = out[a];
+            std::size_t b = a;
+            for (; b > 0 && out[b - 1].j > v.j; --b)
+                out[b] = out[b - 1];
+            out[b] = v;
+        }
+        into.insert(into.end(), out, out + kept);
     };
     const int threads = parallel_worth(n) ? thread_count() : 1;
     local_.resize(static_cast<std::size_t>(threads));
+    candidates_.resize(static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads)
     {
         const auto t = static_cast<std::size_t>(thread_index());
         const auto nt = static_cast<std::size_t>(threads);
         std::vector<IndexPair> &mine = local_[t];
         mine.clear();
+        std::vector<IndexPair> &candidates = candidates_[t];
         for (std::size_t i = t * n / nt; i < (t + 1) * n / nt; ++i)
             if (p.active[i])
-                find_for(i, mine);
+                find_for(i, mine, candidates);
     }
 }
 

@@ -26,7 +26,8 @@ public:
 
 private:
     std::vector<std::uint32_t> cell_start_, cell_items_, fill_, cell_of_;
-    std::vector<std::vector<IndexPair>> local_; // per thread
+    std::vector<std::vector<IndexPair>> local_;      // per thread
+    std::vector<std::vector<IndexPair>> candidates_; // per thread, scratch
 };
 
 } // namespace mdem
