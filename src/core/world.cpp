@@ -77,9 +77,10 @@ void World::initialise() {
 
 // The order of a step: the schedule first (walls removed, bonds formed at time t), so that
 // a wall removed at t exerts no force at t; then the neighbour list, since contacts need
-// current pairs; forces from a clean slate: contacts, walls, then bonds with their break
-// checks (all read the same positions and velocities at t; eq. 12 sums the structures);
-// then one semi-implicit Euler update to t + dt.
+// current pairs; forces from a clean slate (the contact stage starts each disk's sum with
+// the viscous term): contacts, walls, then bonds with their break checks (all read the same
+// positions and velocities at t; eq. 12 sums the structures); then one semi-implicit Euler
+// update to t + dt.
 void World::step() {
     if (!initialised_)
         throw std::logic_error("World::step called before initialise()");
@@ -95,23 +96,19 @@ void World::step() {
     }
     {
         StageTimer t(profiling, sec[2]);
-        clear_forces();
-    }
-    {
-        StageTimer t(profiling, sec[3]);
         compute_contacts();
     }
     {
-        StageTimer t(profiling, sec[4]);
+        StageTimer t(profiling, sec[3]);
         compute_walls();
     }
     {
-        StageTimer t(profiling, sec[5]);
+        StageTimer t(profiling, sec[4]);
         if (bonds_.formed())
             bonds_.compute(particles, time_, bonds_breakable && !hold_schedule, events_);
     }
     {
-        StageTimer t(profiling, sec[6]);
+        StageTimer t(profiling, sec[5]);
         integrate();
     }
     ++steps_;
@@ -146,19 +143,6 @@ void World::apply_schedule() {
             p.x[i] = p.x0[i] + base_u_;
             p.vx[i] = base_v_;
         }
-    }
-}
-
-void World::clear_forces() {
-    auto &p = particles;
-    const auto n = static_cast<std::ptrdiff_t>(p.size());
-    const double c = def_.viscosity;
-#pragma omp parallel for schedule(static) if (parallel_worth(n))
-    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        p.fx[i] = c > 0.0 ? -c * p.vx[i] : 0.0;
-        p.fz[i] = c > 0.0 ? -c * p.vz[i] : 0.0;
-        p.torque[i] = 0.0;
     }
 }
 
@@ -226,11 +210,13 @@ void World::compute_contacts() {
     // starts at +0.0 never becomes -0.0), so the result is that of skipping it.
     const Incidence &inc = nlist_.incidence();
     const auto n = static_cast<std::ptrdiff_t>(p.size());
+    const double c = def_.viscosity;
 #pragma omp parallel for schedule(static) if (parallel_worth(n))
     for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
         const auto i = static_cast<std::size_t>(ii);
         const double ri = p.r[i];
-        double fx = p.fx[i], fz = p.fz[i], tq = p.torque[i];
+        // The step's forces start here: the viscous term (zero by default), no torque.
+        double fx = c > 0.0 ? -c * p.vx[i] : 0.0, fz = c > 0.0 ? -c * p.vz[i] : 0.0, tq = 0.0;
         for (std::uint32_t e = inc.begin(i); e < inc.end(i); ++e) {
             const std::uint32_t code = inc.entry(e);
             const std::uint32_t k = code >> 1;
@@ -350,14 +336,19 @@ void World::integrate() {
 #pragma omp parallel for schedule(static) if (parallel_worth(static_cast <std::ptrdiff_t>(n)))
     for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
         const auto i = static_cast<std::size_t>(ii);
-        if (p.fixed[i] || p.driven[i])
-            continue;
-        p.vx[i] += dt * (p.fx[i] * p.inv_m[i] + gx);
-        p.vz[i] += dt * (p.fz[i] * p.inv_m[i] + gz);
-        p.omega[i] += dt * p.torque[i] * p.inv_i[i];
-        p.x[i] += dt * p.vx[i];
-        p.z[i] += dt * p.vz[i];
-        p.theta[i] += dt * p.omega[i];
+        // Selects, not a branch, so that the loop vectorises: fixed and driven disks keep
+        // their state (the schedule moves the driven ones).
+        const bool moves = (p.fixed[i] | p.driven[i]) == 0;
+        const double vx = p.vx[i] + dt * (p.fx[i] * p.inv_m[i] + gx);
+        const double vz = p.vz[i] + dt * (p.fz[i] * p.inv_m[i] + gz);
+        const double w = p.omega[i] + dt * p.torque[i] * p.inv_i[i];
+        const double x = p.x[i] + dt * vx, z = p.z[i] + dt * vz, th = p.theta[i] + dt * w;
+        p.vx[i] = moves ? vx : p.vx[i];
+        p.vz[i] = moves ? vz : p.vz[i];
+        p.omega[i] = moves ? w : p.omega[i];
+        p.x[i] = moves ? x : p.x[i];
+        p.z[i] = moves ? z : p.z[i];
+        p.theta[i] = moves ? th : p.theta[i];
     }
 }
 

@@ -64,9 +64,9 @@ struct WorldDef {
 
 // Seconds spent in each stage of step(), summed over the run.
 struct StageProfile {
-    static constexpr std::size_t count = 7;
+    static constexpr std::size_t count = 6;
     static constexpr std::array<const char *, count> names = {
-        "schedule", "neighbours", "clear_forces", "contacts", "walls", "bonds", "integrate"};
+        "schedule", "neighbours", "contacts", "walls", "bonds", "integrate"};
     std::array<double, count> seconds{};
 };
 
@@ -170,7 +170,6 @@ public:
 
 private:
     void apply_schedule();
-    void clear_forces();
     void compute_contacts();
     void compute_walls();
     void integrate();
