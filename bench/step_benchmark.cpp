@@ -35,6 +35,7 @@
 #include <memory>
 #include <new>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -238,15 +239,20 @@ void run_steps(benchmark::State &state, StepKind kind) {
     double total = 0.0;
     for (double s : c.profile.seconds)
         total += s;
-    const auto &sec = c.profile.seconds;
     const auto pct = [&](double s) { return total > 0.0 ? 100.0 * s / total : 0.0; };
-    // Stage indices as in StageProfile::names.
-    state.counters["pct_neighbours"] = pct(sec[1]);
-    state.counters["pct_contacts"] = pct(sec[3]);
-    state.counters["pct_walls"] = pct(sec[4]);
-    state.counters["pct_bonds"] = pct(sec[5]);
-    state.counters["pct_integrate"] = pct(sec[6]);
-    state.counters["pct_other"] = pct(sec[0] + sec[2]);
+    // The stages by name (StageProfile::names); what is not listed counts as other.
+    double listed = 0.0;
+    for (const char *stage : {"neighbours", "contacts", "walls", "bonds", "integrate"}) {
+        const auto &names = mdem::StageProfile::names;
+        const auto k = static_cast<std::size_t>(
+            std::find_if(names.begin(), names.end(),
+                         [&](const char *name) { return std::string_view(name) == stage; }) -
+            names.begin());
+        const double s = k < names.size() ? c.profile.seconds[k] : 0.0;
+        listed += s;
+        state.counters[std::string("pct_") + stage] = pct(s);
+    }
+    state.counters["pct_other"] = pct(total - listed);
 }
 
 void BM_BondedStep(benchmark::State &state) {
