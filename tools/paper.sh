@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # `make paper`: regenerates the paper's whole study from nothing. One packing (gravity
 # deposition, examples/cliff_packing.toml) shared by every case; the five cases of the
-# paper; a two-point stiffness study of the 45 deg bank and a strength study of case b;
-# the figures at the paper's times; and docs/paper-results.md, which compares every
-# number with the paper's. Usage: tools/paper.sh MDEM_BINARY
+# paper; a two-point stiffness study of the 45 deg bank, a strength study of case b and a
+# frequency study of case c; the figures at the paper's times; and docs/paper-results.md,
+# which compares every number with the paper's. Usage: tools/paper.sh MDEM_BINARY
 set -euo pipefail
 cd "$(dirname "$0")/.."
 mdem=${1:-build/release/app/mdem}
@@ -44,6 +44,11 @@ run case_b_dcr1005 cliff_modified --set bonds.dcr2=1.005
 # Case c at weaker shaking: where Table 1's network starts to survive the input.
 run case_c_200gal cliff_earthquake --set shaking.amplitude=2
 run case_c_400gal cliff_earthquake --set shaking.amplitude=4
+# Case c's 800 gal at other frequencies (the paper gives none; ours is 2 Hz): the base moves
+# A / (2 pi f)^2, 51 mm at 2 Hz and 2 mm at 10 Hz.
+for f in 1 4 6 8 10 15 20; do
+    run "case_c_${f}hz" cliff_earthquake --set "shaking.frequency=$f"
+done
 # The same studies with corotational bonds (bonds.frame): the option beside the paper's law
 # in which a rigid rotation of a piece of the network loads none of its bonds.
 corot=(--set bonds.frame=corotational)
@@ -78,6 +83,7 @@ render bank30_200gal "bank 30 deg (200 gal)" 0.5,1,4 bonds,displacement
 render bank45_soft "bank 45 deg, soft (k halved, 200 gal)" 4 displacement
 render bank45_hard "bank 45 deg, hard (k doubled, 200 gal)" 4 displacement
 render case_b_dcr1005 "case b, DCR2 = 1.005" 1 cracks
+render case_c_10hz "case c, 800 gal at 10 Hz" 0,2,4 bonds,cracks,displacement
 # Case b's cracks classed by the bond's state when it broke (stretched thin, compressed bold).
 echo "== render case_b: cracks by state at 0.2,1"
 rm -rf "$out/case_b_state"

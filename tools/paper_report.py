@@ -8,8 +8,10 @@ Usage: paper_report.py RUNS_DIR REPORT.md
 
 import csv
 import json
+import math
 import shutil
 import sys
+import tomllib
 from pathlib import Path
 
 from vtkmodules.vtkIOXML import vtkXMLPolyDataReader
@@ -21,6 +23,12 @@ FIG = "paper"  # figures, relative to the report
 
 def summary(name):
     return json.load(open(RUNS / name / "summary.json"))
+
+
+def shaking(name):
+    """The run's [shaking] table, as the run wrote it (scenario.toml in its directory)."""
+    with open(RUNS / name / "scenario.toml", "rb") as f:
+        return tomllib.load(f)["shaking"]
 
 
 def timeseries(name):
@@ -116,9 +124,11 @@ cases = {
     "bank30": "bank 30 deg, 800 gal",
 }
 paper_angle = {"case_a": "15", "case_b": "15", "case_c": "15", "bank45": "-", "bank30": "-"}
+C_FREQUENCIES = (1, 4, 6, 8, 10, 15, 20)  # Hz, case c's 800 gal (tools/paper.sh)
 STUDIES = ["bank45_soft", "bank45_hard", "case_b_c1500", "case_b_c2000", "case_b_dcr1010",
            "case_b_dcr1005", "bank45_0gal", "bank30_0gal", "bank45_200gal", "bank30_200gal",
-           "case_c_200gal", "case_c_400gal", "case_b_corot", "case_c_corot", "bank45_0gal_corot", "bank30_0gal_corot",
+           "case_c_200gal", "case_c_400gal"] + [f"case_c_{f}hz" for f in C_FREQUENCIES] + [
+           "case_b_corot", "case_c_corot", "bank45_0gal_corot", "bank30_0gal_corot",
            "bank45_200gal_corot", "bank30_200gal_corot", "bank45_corot", "bank30_corot",
            "bank45_soft_corot", "bank45_hard_corot"]
 S = {name: summary(name) for name in list(cases) + STUDIES}
@@ -292,6 +302,50 @@ for name, label in (("case_c_200gal", "200 gal"), ("case_c_400gal", "400 gal"),
     w(f"| {label} | {int(at(T[name], 1.0, 'bonds_intact'))} | "
       f"{int(at(T[name], 2.0, 'bonds_intact'))} | {s_['bonds_intact']} | {s_['blocks']} | "
       f"{100 * s_['largest_block_fraction']:.0f} % | {100 * s_['displaced_fraction']:.0f} % |")
+w("")
+w("The same 800 gal at other frequencies (the paper gives none; ours is 2 Hz). The base "
+  "then moves A / (2 pi f)^2 either way of where it started: 51 mm at 2 Hz, 2 mm at 10 Hz, "
+  "against the 1 mm of tangential displacement (C_DEM / k_cs) that breaks a bond in shear:")
+w("")
+w("| 800 gal at | base displacement (mm) | intact bonds at 1 s | at 2 s | at 4 s | "
+  "blocks at 4 s | largest block | displaced (> 0.05 m) | tension / shear cracks |")
+w("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+freq_rows = sorted([(shaking(name)["frequency"], name)
+                    for name in [f"case_c_{f}hz" for f in C_FREQUENCIES] + ["case_c"]])
+for f, name in freq_rows:
+    s_ = S[name]
+    amp_mm = 1e3 * shaking(name)["amplitude"] / (2.0 * math.pi * f) ** 2
+    w(f"| {f:g} Hz" + (" (ours)" if name == "case_c" else "") + f" | {amp_mm:.1f} | "
+      f"{int(at(T[name], 1.0, 'bonds_intact'))} | {int(at(T[name], 2.0, 'bonds_intact'))} | "
+      f"{s_['bonds_intact']} | {s_['blocks']} | {100 * s_['largest_block_fraction']:.0f} % | "
+      f"{100 * s_['displaced_fraction']:.0f} % | {s_['cracks_tension']} / {s_['cracks_shear']} |")
+w("")
+# The lowest frequency from which most of the network stands at 2 s, as in the paper's Fig. 10.
+standing = [f for f, name in freq_rows
+            if at(T[name], 2.0, 'bonds_intact') > 0.5 * S[name]['bonds_formed']]
+c10 = S["case_c_10hz"]
+if standing and all(f in standing for f, _ in freq_rows if f >= min(standing)):
+    w(f"From {min(standing):g} Hz up, most of the network still stands at 2 s.")
+elif standing:
+    w("Most of the network still stands at 2 s at " + ", ".join(f"{f:g}" for f in standing)
+      + " Hz.")
+else:
+    w("At none of these frequencies does most of the network stand at 2 s.")
+if 10 in standing:
+    w(f"At 10 Hz "
+      f"{int(at(T['case_c_10hz'], 2.0, 'bonds_intact'))} of {c10['bonds_formed']} bonds are "
+      f"intact at 2 s and {c10['bonds_intact']} at 4 s, in {c10['blocks']} blocks of 10 "
+      f"disks or more (the largest {100 * c10['largest_block_fraction']:.0f} % of the "
+      f"disks); the erased bonds run in lines through the network, as in the paper's "
+      f"Fig. 10:")
+w("")
+for t in (0.0, 2.0, 4.0):
+    w(img("case_c_10hz", "bonds", t, f"case c at 10 Hz, intact bonds at {t} s") + "\n")
+if 10 in standing:
+    w("The paper's picture of case c thus comes out of Table 1 with 800 gal when the input "
+      "is fast enough that the base moves by a few millimetres, not by centimetres. We keep "
+      "2 Hz as the example (the frequency the project chose where the paper is silent) and show "
+      "this study beside it rather than choosing the frequency that matches the figure.")
 w("")
 
 # Fig. 11
