@@ -34,6 +34,7 @@
 #include <map>
 #include <memory>
 #include <new>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -248,7 +249,9 @@ void run_steps(benchmark::State &state, StepKind kind) {
             std::find_if(names.begin(), names.end(),
                          [&](const char *name) { return std::string_view(name) == stage; }) -
             names.begin());
-        const double s = k < names.size() ? c.profile.seconds[k] : 0.0;
+        if (k == names.size())
+            throw std::logic_error(std::string("no stage named ") + stage);
+        const double s = c.profile.seconds[k];
         listed += s;
         state.counters[std::string("pct_") + stage] = pct(s);
     }

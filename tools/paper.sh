@@ -83,7 +83,7 @@ render bank30_200gal "bank 30 deg (200 gal)" 0.5,1,4 bonds,displacement
 render bank45_soft "bank 45 deg, soft (k halved, 200 gal)" 4 displacement
 render bank45_hard "bank 45 deg, hard (k doubled, 200 gal)" 4 displacement
 render case_b_dcr1005 "case b, DCR2 = 1.005" 1 cracks
-render case_c_10hz "case c, 800 gal at 10 Hz" 0,2,4 bonds,cracks,displacement
+render case_c_10hz "case c, 800 gal at 10 Hz" 0,2,4 bonds
 # Case b's cracks classed by the bond's state when it broke (stretched thin, compressed bold).
 echo "== render case_b: cracks by state at 0.2,1"
 rm -rf "$out/case_b_state"

@@ -141,8 +141,9 @@ w = out.append
 w("# The paper's studies, reproduced")
 w("")
 w("This page is written by `make paper` (tools/paper.sh, tools/paper_report.py): one "
-  "packing by gravity deposition, the paper's five cases from it, two small parameter "
-  "studies, the figures at the paper's times and every number below, measured from the "
+  "packing by gravity deposition, the paper's five cases from it, small parameter studies "
+  "(stiffness, strength, shaking), the figures at the paper's times and every number below, "
+  "measured from the "
   "runs. Where our results differ from the paper's, the difference is stated and what we "
   "think causes it.")
 w("")
@@ -288,10 +289,10 @@ w(f"**Where we differ.** In the paper's Fig. 10 most of the network still stands
   f"at 2 s and {c['bonds_intact']} at 4 s. The reason is the same as in case b, made "
   f"stronger: 800 gal at the base of a 3 m column of soil of bulk density about "
   f"1600 kg/m^3 asks for a shear stress of about 1600 x 3 x 8 = 38 kPa at its foot, about "
-  f"7.7 kN on a bond 0.2 m apart, eight times C_DEM; Table 1's bonds cannot carry it, "
-  f"whatever the input. The paper's figures suggest a weaker input, a stronger network, "
-  f"or an input applied differently (it says only \"input from the bottom of the model\"). "
-  f"Weaker shaking, everything else equal:")
+  f"7.7 kN on a bond 0.2 m apart, eight times C_DEM, if the whole column is to follow the "
+  f"base; Table 1's bonds cannot carry that. The paper's figures suggest a weaker input, a "
+  f"faster one (below), a stronger network, or an input applied differently (it says only "
+  f"\"input from the bottom of the model\"). Weaker shaking, everything else equal:")
 w("")
 w("| case c at | intact bonds at 1 s | at 2 s | at 4 s | blocks at 4 s | largest block | "
   "displaced (> 0.05 m) |")
@@ -336,16 +337,16 @@ if 10 in standing:
       f"{int(at(T['case_c_10hz'], 2.0, 'bonds_intact'))} of {c10['bonds_formed']} bonds are "
       f"intact at 2 s and {c10['bonds_intact']} at 4 s, in {c10['blocks']} blocks of 10 "
       f"disks or more (the largest {100 * c10['largest_block_fraction']:.0f} % of the "
-      f"disks); the erased bonds run in lines through the network, as in the paper's "
-      f"Fig. 10:")
-w("")
-for t in (0.0, 2.0, 4.0):
-    w(img("case_c_10hz", "bonds", t, f"case c at 10 Hz, intact bonds at {t} s") + "\n")
-if 10 in standing:
+      f"disks). In the figures the erased bonds run in lines through the network, as in "
+      f"the paper's Fig. 10:")
+    w("")
+    for t in (0.0, 2.0, 4.0):
+        w(img("case_c_10hz", "bonds", t, f"case c at 10 Hz, intact bonds at {t} s") + "\n")
     w("The paper's picture of case c thus comes out of Table 1 with 800 gal when the input "
-      "is fast enough that the base moves by a few millimetres, not by centimetres. We keep "
-      "2 Hz as the example (the frequency the project chose where the paper is silent) and show "
-      "this study beside it rather than choosing the frequency that matches the figure.")
+      "is fast enough that the base moves by a few millimetres, not by centimetres. We "
+      "keep 2 Hz as the example (the frequency the project chose where the paper is "
+      "silent) and show this study beside it rather than choosing the frequency that "
+      "matches the figure.")
 w("")
 
 # Fig. 11
