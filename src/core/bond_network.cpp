@@ -124,42 +124,33 @@ template <bool Corotational> bool BondNetwork::bond_forces(const ParticleStore &
 
 // Two passes, as for the contacts: each bond's force and break check into its own slot, in
 // parallel; then each disk sums the forces of its intact bonds in bond order. The events
-// and the removal of broken bonds are done after, in bond order, so that nothing depends
-// on the number of threads.
+// and the removal of broken bonds are done after the first pass, in bond order, so that
+// nothing depends on the number of threads.
 void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
                           std::vector<CrackEvent> &events) {
+    compute_slots(p, time, breakable, events);
+    const auto n = static_cast<std::ptrdiff_t>(p.size());
+#pragma omp parallel for schedule(static) if (parallel_worth(n))
+    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
+        const auto i = static_cast<std::size_t>(ii);
+        double fx = p.fx[i], fz = p.fz[i], tq = p.torque[i];
+        add_forces(i, fx, fz, tq);
+        p.fx[i] = fx;
+        p.fz[i] = fz;
+        p.torque[i] = tq;
+    }
+}
+
+void BondNetwork::compute_slots(const ParticleStore &p, double time, bool breakable,
+                                std::vector<CrackEvent> &events) {
     fx_.resize(bonds_.size());
     fz_.resize(bonds_.size());
     broken_.resize(bonds_.size());
     dead_.resize(bonds_.size(), 0);
     if (!incidence_valid_ || !incidence_.built_for(p.size()))
         build_incidence(p.size());
-    const bool corot = law_.corotational;
     const bool any_broken =
-        corot ? bond_forces<true>(p, breakable) : bond_forces<false>(p, breakable);
-    const auto n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static) if (parallel_worth(n))
-    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
-        const std::uint32_t first = incidence_.begin(i), last = incidence_.end(i);
-        if (first == last)
-            continue;
-        double fx = p.fx[i], fz = p.fz[i], tq = p.torque[i];
-        // A broken or dead bond's slot holds zeros, which leave the sums as they were.
-        for (std::uint32_t e = first; e < last; ++e) {
-            const std::uint32_t code = incidence_.entry(e);
-            const std::uint32_t k = code >> 1;
-            const double sign = (code & 1U) ? -1.0 : 1.0; // J's side gets the opposite force
-            fx += sign * fx_[k];
-            fz += sign * fz_[k];
-            if (corot)
-                tq += tq_[2 * std::size_t{k} + (code & 1U)];
-        }
-        p.fx[i] = fx;
-        p.fz[i] = fz;
-        if (corot)
-            p.torque[i] = tq;
-    }
+        law_.corotational ? bond_forces<true>(p, breakable) : bond_forces<false>(p, breakable);
     if (!any_broken)
         return;
     // The breaks of this step, recorded in bond order.

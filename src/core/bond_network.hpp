@@ -112,6 +112,20 @@ public:
     // step it breaks on; it stays in the list, marked, until the list is next read (bonds()), which
     // removes it. With `breakable` false, nothing breaks (stabilising stages).
     void compute(ParticleStore &p, double time, bool breakable, std::vector<CrackEvent> &events);
+    // compute() in two halves: each bond's force into its own slot, and the breaks with
+    // their events; then add_forces, per disk, adds disk i's bond forces (and, corotational,
+    // torques) in bond order. The world calls the two apart, so that one pass over the disks
+    // sums their contacts and bonds.
+    void compute_slots(const ParticleStore &p, double time, bool breakable,
+                       std::vector<CrackEvent> &events);
+    void add_forces(std::size_t i, double &fx, double &fz, double &tq) const {
+        // A broken or dead bond's slot holds zeros, which leave the sums as they were.
+        incidence_.add_forces(i, fx_.data(), fz_.data(), fx, fz,
+                              [&](std::uint32_t k, std::uint32_t s) {
+                                  if (law_.corotational)
+                                      tq += tq_[2 * std::size_t{k} + s];
+                              });
+    }
 
     // The intact bonds, sorted by (i, j).
     const std::vector<Bond> &bonds() const {

@@ -36,6 +36,20 @@ public:
     std::uint32_t begin(std::size_t i) const { return start_[i]; }
     std::uint32_t end(std::size_t i) const { return start_[i + 1]; }
     std::uint32_t entry(std::uint32_t e) const { return entry_[e]; }
+    // Adds to fx, fz the forces of disk i's pairs, in order, from per-pair arrays of the force
+    // on each pair's first disk (the second disk gets the opposite), and calls more(k, s)
+    // for each pair k (s as in the entries) for whatever else the caller sums.
+    template <class More>
+    void add_forces(std::size_t i, const double *pair_fx, const double *pair_fz, double &fx,
+                    double &fz, More &&more) const {
+        for (std::uint32_t e = start_[i]; e < start_[i + 1]; ++e) {
+            const std::uint32_t k = entry_[e] >> 1, s = entry_[e] & 1U;
+            const double sign = s ? -1.0 : 1.0;
+            fx += sign * pair_fx[k];
+            fz += sign * pair_fz[k];
+            more(k, s);
+        }
+    }
     bool built_for(std::size_t n) const { return start_.size() == n + 1; }
 
 private:

@@ -77,10 +77,11 @@ void World::initialise() {
 
 // The order of a step: the schedule first (walls removed, bonds formed at time t), so that
 // a wall removed at t exerts no force at t; then the neighbour list, since contacts need
-// current pairs; forces from a clean slate (the contact stage starts each disk's sum with
-// the viscous term): contacts, walls, then bonds with their break checks (all read the same
-// positions and velocities at t; eq. 12 sums the structures); then one semi-implicit Euler
-// update to t + dt.
+// current pairs; then the forces, which all read the same positions and velocities at t:
+// each contact's force and each bond's force (with its break check) into their own slots,
+// then one pass in which each disk sums, from a clean slate (the viscous term), its
+// contacts and then its bonds (eq. 12), then the walls add theirs; then one semi-implicit
+// Euler update to t + dt.
 void World::step() {
     if (!initialised_)
         throw std::logic_error("World::step called before initialise()");
@@ -96,16 +97,23 @@ void World::step() {
     }
     {
         StageTimer t(profiling, sec[2]);
-        compute_contacts();
-    }
-    {
-        StageTimer t(profiling, sec[3]);
-        compute_walls();
+        compute_contact_slots();
     }
     {
         StageTimer t(profiling, sec[4]);
         if (bonds_.formed())
-            bonds_.compute(particles, time_, bonds_breakable && !hold_schedule, events_);
+            bonds_.compute_slots(particles, time_, bonds_breakable && !hold_schedule, events_);
+    }
+    {
+        StageTimer t(profiling, sec[2]);
+        if (bonds_.formed())
+            sum_pair_forces<true>();
+        else
+            sum_pair_forces<false>();
+    }
+    {
+        StageTimer t(profiling, sec[3]);
+        compute_walls();
     }
     {
         StageTimer t(profiling, sec[5]);
@@ -163,8 +171,9 @@ void World::refresh_pair_masses() {
 
 // Two passes, so that threads never write to the same disk: each pair's force is computed
 // once into the pair's own slot (and its history updated there; zero when the pair does not
-// touch), then each disk sums the forces of its pairs in pair order (core/incidence.hpp).
-void World::compute_contacts() {
+// touch) here; sum_pair_forces then has each disk sum the forces of its pairs in pair order
+// (core/incidence.hpp).
+void World::compute_contact_slots() {
     auto &p = particles;
     const ContactLaw &law = def_.contact;
     const double dt = def_.dt;
@@ -206,8 +215,14 @@ void World::compute_contacts() {
         pair_fz_[k] = -cf.fn * f.nz + cf.ft * f.tz;
         pair_ft_[k] = cf.ft;
     }
-    // A pair that does not touch adds +0.0, which leaves every sum as it was (a sum that
-    // starts at +0.0 never becomes -0.0), so the result is that of skipping it.
+}
+
+// Each disk's forces from a clean slate: the viscous term, then its contacts in pair order,
+// then (Bonds) its bonds in bond order. A pair that does not touch adds +0.0, which leaves
+// every sum as it was (a sum that starts at +0.0 never becomes -0.0), so the result is that
+// of skipping it; a broken bond's zeros likewise.
+template <bool Bonds> void World::sum_pair_forces() {
+    auto &p = particles;
     const Incidence &inc = nlist_.incidence();
     const auto n = static_cast<std::ptrdiff_t>(p.size());
     const double c = def_.viscosity;
@@ -217,14 +232,10 @@ void World::compute_contacts() {
         const double ri = p.r[i];
         // The step's forces start here: the viscous term (zero by default), no torque.
         double fx = c > 0.0 ? -c * p.vx[i] : 0.0, fz = c > 0.0 ? -c * p.vz[i] : 0.0, tq = 0.0;
-        for (std::uint32_t e = inc.begin(i); e < inc.end(i); ++e) {
-            const std::uint32_t code = inc.entry(e);
-            const std::uint32_t k = code >> 1;
-            const double sign = (code & 1U) ? -1.0 : 1.0; // J's side gets the opposite force
-            fx += sign * pair_fx_[k];
-            fz += sign * pair_fz_[k];
-            tq += ri * pair_ft_[k];
-        }
+        inc.add_forces(i, pair_fx_.data(), pair_fz_.data(), fx, fz,
+                       [&](std::uint32_t k, std::uint32_t) { tq += ri * pair_ft_[k]; });
+        if constexpr (Bonds)
+            bonds_.add_forces(i, fx, fz, tq);
         p.fx[i] = fx;
         p.fz[i] = fz;
         p.torque[i] = tq;

@@ -170,7 +170,8 @@ public:
 
 private:
     void apply_schedule();
-    void compute_contacts();
+    void compute_contact_slots();
+    template <bool Bonds> void sum_pair_forces();
     void compute_walls();
     void integrate();
     void deactivate_fallen();
@@ -178,7 +179,7 @@ private:
     WorldDef def_;
     NeighbourList nlist_;
     // Each pair's force of the current step (N) and whether it touches: the first pass of
-    // compute_contacts writes them, the second sums them per disk.
+    // compute_contact_slots writes them, sum_pair_forces sums them per disk.
     std::vector<double> pair_fx_, pair_fz_, pair_ft_;
     // sqrt of each pair's effective mass, for the dashpots; refreshed when the list is
     // rebuilt or a mass changes (0 for two immovable bodies).
