@@ -443,6 +443,54 @@ w("")
 w(img("bank45_soft", "displacement", 4.0, "soft bank, displaced at 4 s") + "\n")
 w(img("bank45_hard", "displacement", 4.0, "hard bank, displaced at 4 s") + "\n")
 w("")
+# Where the banks' cracks open, and how they move
+WINDOWS = ((0.0, 0.25), (0.25, 0.5), (0.5, 1.0), (1.0, 2.0), (2.0, 4.0))
+
+
+def crack_heights(name):
+    """Mean height of the first 20 cracks, and of the cracks of each time window (count, z)."""
+    cs = sorted(C[name], key=lambda c: c["time"])
+    first = cs[:20]
+    z_first = sum(c["z"] for c in first) / len(first) if first else float("nan")
+    rows = []
+    for a, b in WINDOWS:
+        sel = [c for c in cs if a <= c["time"] < b]
+        rows.append((len(sel), sum(c["z"] for c in sel) / len(sel) if sel else float("nan")))
+    return z_first, rows
+
+
+bank_top = max(p_[2] for p_ in frame("bank45_200gal", 0)[0])
+w("### Where the cracks open")
+w("")
+w(f"The height z of the cracks (the midpoints of the bonds that broke) above the floor, the "
+  f"banks being {bank_top:.1f} m high: the mean of the first twenty, then the mean of those "
+  f"that opened in each window of time (how many in brackets).")
+w("")
+w("| bank | first 20 | " + " | ".join(f"{a:g}-{b:g} s" for a, b in WINDOWS) + " |")
+w("| --- | --- | " + " | ".join("---" for _ in WINDOWS) + " |")
+climbs, low = [], []
+for name, label in (("bank45_200gal", "45 deg, 200 gal"), ("bank30_200gal", "30 deg, 200 gal"),
+                    ("bank45", "45 deg, 800 gal"), ("bank30", "30 deg, 800 gal"),
+                    ("bank45_200gal_corot", "45 deg, 200 gal, corotational"),
+                    ("bank30_200gal_corot", "30 deg, 200 gal, corotational")):
+    z0, rows = crack_heights(name)
+    w(f"| {label} | {z0:.2f} m | "
+      + " | ".join(f"{z:.2f} m ({n})" if n else "- (0)" for n, z in rows) + " |")
+    dense = [z for n, z in rows if n >= 10]
+    climbs.append(len(dense) >= 2 and dense[-1] > dense[0])
+    low.append(z0 < bank_top / 3.0)
+w("")
+if all(low) and all(climbs):
+    w("In every bank the first cracks open in the lowest third of its height, and the "
+      "cracks of the later windows open higher up than those of the first: they start in "
+      "the lower part and climb, as the paper describes. (The corotational rows are the "
+      "variant of the next section.)")
+else:
+    w(f"The first cracks open in the lowest third in {sum(low)} of {len(low)} banks, and the "
+      f"later cracks open higher up than the early ones in {sum(climbs)} of {len(climbs)}. "
+      f"(The corotational rows are the variant of the next section.)")
+w("")
+
 # The corotational variant
 w("## With corotational bonds")
 w("")
