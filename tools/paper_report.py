@@ -491,6 +491,49 @@ else:
       f"(The corotational rows are the variant of the next section.)")
 w("")
 
+
+def bond_directions(name):
+    """Unit vectors of the bonds in the run's first bond frame (snapshots/bonds_*.vtp)."""
+    files = sorted((RUNS / name / "snapshots").glob("bonds_*.vtp"))
+    reader = vtkXMLPolyDataReader()
+    reader.SetFileName(str(files[0]))
+    reader.Update()
+    data = reader.GetOutput()
+    pts, lines = data.GetPoints(), data.GetLines()
+    conn = [int(lines.GetData().GetValue(k)) for k in range(lines.GetData().GetNumberOfValues())]
+    out, k = [], 0
+    while k < len(conn):  # cells stored as (count, ids...)
+        a, b = pts.GetPoint(conn[k + 1]), pts.GetPoint(conn[k + conn[k]])
+        dx, dz = b[0] - a[0], b[2] - a[2]
+        length = math.hypot(dx, dz)
+        out.append((dx / length, dz / length))
+        k += conn[k] + 1
+    return out
+
+
+def share_along(vectors, angle_deg):
+    """The share of the vectors within 30 deg of the down-slope direction of a bank."""
+    t = (math.cos(math.radians(angle_deg)), -math.sin(math.radians(angle_deg)))
+    near = sum(abs(x * t[0] + z * t[1]) > math.cos(math.radians(30.0)) for x, z in vectors)
+    return near / len(vectors) if vectors else float("nan")
+
+
+orient = []
+for name, angle in (("bank45_200gal", 45.0), ("bank30_200gal", 30.0)):
+    broken_dirs = [(float(c["nx"]), float(c["nz"])) for c in
+                   csv.DictReader(open(RUNS / name / "cracks.csv"))]
+    orient.append((name, 100 * share_along(bond_directions(name), angle),
+                   100 * share_along(broken_dirs, angle)))
+w("The paper also finds the cracks of the banks perpendicular to the slope. A crack across "
+  "a line of broken bonds runs at right angles to them, so cracks perpendicular to the "
+  "slope would break mostly bonds that lie along it. They do not here: within 30 deg of the "
+  "slope lie "
+  + " and ".join(f"{b:.0f} % of the broken bonds against {a:.0f} % of all bonds at the start "
+                 f"({n.replace('_200gal', '')}, 200 gal)" for n, a, b in orient)
+  + ". Whether the crack lines, as lines, run perpendicular to the slope would need them "
+  "traced through the broken bonds, which this report does not do.")
+w("")
+
 # The corotational variant
 w("## With corotational bonds")
 w("")
