@@ -1,0 +1,138 @@
+// The cell-list pair search against the definition, checked pair by pair: every pair of
+// active disks, not both fixed, with |x_j - x_i| <= factor (r_i + r_j) + pad, sorted by
+// (i, j), i < j; the same list on any number of threads; and the neighbour list's merge,
+// which carries each surviving pair's tangential history across a rebuild.
+#include "core/neighbour_list.hpp"
+#include "core/pair_search.hpp"
+#include "core/threads.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstddef>
+#include <cstdint>
+#include <random>
+#include <set>
+#include <utility>
+#include <vector>
+
+namespace mdem {
+namespace {
+
+using PairList = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+
+PairList brute_force(const ParticleStore &p, double factor, double pad) {
+    PairList out;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        for (std::size_t j = i + 1; j < p.size(); ++j) {
+            if (!p.active[i] || !p.active[j] || (p.fixed[i] && p.fixed[j]))
+                continue;
+            const double dx = p.x[j] - p.x[i], dz = p.z[j] - p.z[i];
+            const double reach = factor * (p.r[i] + p.r[j]) + pad;
+            if (dx * dx + dz * dz <= reach * reach)
+                out.emplace_back(static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j));
+        }
+    }
+    return out;
+}
+
+PairList searched(const ParticleStore &p, double factor, double pad) {
+    PairSearch search;
+    search.find(p, factor, pad);
+    PairList out;
+    for (const auto &part : search.parts())
+        for (const IndexPair &f : part)
+            out.emplace_back(f.i, f.j);
+    EXPECT_EQ(out.size(), search.count());
+    return out;
+}
+
+// Disks of Table 1's radii scattered over a strip, a dense clump among them (many disks
+// within a few radii, so that a cell holds far more than a packing allows), a row of fixed
+// grains and a few disks taken out of the simulation. Enough of them (6000) for the search
+// to run threaded.
+ParticleStore scene(unsigned seed) {
+    ParticleStore p;
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> radius(0.05, 0.15), x(0.0, 60.0), z(0.0, 6.0);
+    std::uniform_real_distribution<double> near(-0.2, 0.2);
+    for (int k = 0; k < 5600; ++k)
+        p.add(x(rng), z(rng), radius(rng), 2000.0);
+    for (int k = 0; k < 300; ++k)
+        p.add(30.0 + near(rng), 3.0 + near(rng), radius(rng), 2000.0);
+    for (int k = 0; k < 100; ++k) {
+        const std::size_t i = p.add(0.2 * k, -0.1, 0.1, 2000.0);
+        p.fix(i);
+    }
+    for (std::size_t i = 0; i < p.size(); i += 97)
+        p.active[i] = 0;
+    return p;
+}
+
+TEST(PairSearch, FindsExactlyThePairsOfTheDefinitionInOrder) {
+    const ParticleStore p = scene(7);
+    for (const auto &[factor, pad] : {std::pair{1.0, 0.025}, std::pair{1.2, 0.0}}) {
+        const PairList expect = brute_force(p, factor, pad);
+        ASSERT_GT(expect.size(), 10000U); // the scene has pairs of every kind
+        EXPECT_EQ(searched(p, factor, pad), expect) << "factor " << factor << ", pad " << pad;
+    }
+}
+
+TEST(PairSearch, GivesTheSameListOnAnyNumberOfThreads) {
+    const ParticleStore p = scene(11);
+    set_thread_count(1);
+    const PairList one = searched(p, 1.0, 0.025);
+    set_thread_count(2);
+    const PairList two = searched(p, 1.0, 0.025);
+    set_thread_count(3);
+    const PairList three = searched(p, 1.0, 0.025);
+    set_thread_count(0);
+    EXPECT_EQ(one, two);
+    EXPECT_EQ(one, three);
+}
+
+TEST(PairSearch, DisksAllInOnePlaceAllPair) {
+    ParticleStore p;
+    for (int k = 0; k < 40; ++k)
+        p.add(1.0 + 1e-6 * k, 2.0, 0.1, 2000.0);
+    EXPECT_EQ(searched(p, 1.0, 0.0).size(), 40U * 39U / 2U);
+}
+
+TEST(NeighbourList, CarriesTheHistoryOfSurvivingPairsAcrossARebuild) {
+    ParticleStore p = scene(3);
+    NeighbourList list(0.025);
+    list.rebuild(p);
+    // Each pair's history is a value that names it, so that a mix-up shows.
+    for (auto &pc : list.pairs())
+        pc.s = static_cast<double>(pc.i) * 1e5 + static_cast<double>(pc.j);
+    // Move a few disks far enough to change their pairs, then rebuild.
+    for (std::size_t i = 0; i < p.size(); i += 13)
+        p.x[i] += 0.05;
+    list.rebuild(p);
+    const PairList now = brute_force(p, 1.0, 0.025);
+    ASSERT_EQ(list.pairs().size(), now.size());
+    std::set<std::pair<std::uint32_t, std::uint32_t>> before;
+    {
+        const ParticleStore start = scene(3);
+        for (const auto &pair : brute_force(start, 1.0, 0.025))
+            before.insert(pair);
+    }
+    std::size_t kept = 0, fresh = 0;
+    for (std::size_t k = 0; k < now.size(); ++k) {
+        const PairContact &pc = list.pairs()[k];
+        ASSERT_EQ(pc.i, now[k].first);
+        ASSERT_EQ(pc.j, now[k].second);
+        const bool was = before.count({pc.i, pc.j}) > 0;
+        if (was) {
+            EXPECT_EQ(pc.s, static_cast<double>(pc.i) * 1e5 + static_cast<double>(pc.j));
+            ++kept;
+        } else {
+            EXPECT_EQ(pc.s, 0.0);
+            ++fresh;
+        }
+    }
+    EXPECT_GT(kept, 1000U);
+    EXPECT_GT(fresh, 10U);
+}
+
+} // namespace
+} // namespace mdem
