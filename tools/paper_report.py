@@ -50,13 +50,18 @@ def at(series, t, key):
     return min(series, key=lambda r: abs(r["time"] - t))[key]
 
 
-def frame(name, index):
-    """Positions and displacements of the mobile disks in particle frame `index`."""
-    files = sorted((RUNS / name / "snapshots").glob("particles_*.vtp"))
+def snapshot(name, kind, index):
+    """Frame `index` of a run's `kind` snapshots (particles, bonds) as vtkPolyData."""
+    files = sorted((RUNS / name / "snapshots").glob(f"{kind}_*.vtp"))
     reader = vtkXMLPolyDataReader()
     reader.SetFileName(str(files[index]))
     reader.Update()
-    data = reader.GetOutput()
+    return reader.GetOutput()
+
+
+def frame(name, index):
+    """Positions and displacements of the mobile disks in particle frame `index`."""
+    data = snapshot(name, "particles", index)
     points = data.GetPoints()
     disp = data.GetPointData().GetArray("displacement")
     fixed = data.GetPointData().GetArray("fixed")
@@ -494,11 +499,7 @@ w("")
 
 def bond_directions(name):
     """Unit vectors of the bonds in the run's first bond frame (snapshots/bonds_*.vtp)."""
-    files = sorted((RUNS / name / "snapshots").glob("bonds_*.vtp"))
-    reader = vtkXMLPolyDataReader()
-    reader.SetFileName(str(files[0]))
-    reader.Update()
-    data = reader.GetOutput()
+    data = snapshot(name, "bonds", 0)
     pts, lines = data.GetPoints(), data.GetLines()
     conn = [int(lines.GetData().GetValue(k)) for k in range(lines.GetData().GetNumberOfValues())]
     out, k = [], 0

@@ -33,9 +33,6 @@ public:
         }
         start_.pop_back();
     }
-    std::uint32_t begin(std::size_t i) const { return start_[i]; }
-    std::uint32_t end(std::size_t i) const { return start_[i + 1]; }
-    std::uint32_t entry(std::uint32_t e) const { return entry_[e]; }
     // Adds to fx, fz the forces of disk i's pairs, in order, from per-pair arrays of the force
     // on each pair's first disk (the second disk gets the opposite), and calls more(k, s)
     // for each pair k (s as in the entries) for whatever else the caller sums.

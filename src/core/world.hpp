@@ -178,8 +178,8 @@ private:
 
     WorldDef def_;
     NeighbourList nlist_;
-    // Each pair's force of the current step (N) and whether it touches: the first pass of
-    // compute_contact_slots writes them, sum_pair_forces sums them per disk.
+    // Each pair's force on its first disk and tangential force this step (N; zeros when the
+    // pair does not touch): compute_contact_slots writes them, sum_pair_forces sums them.
     std::vector<double> pair_fx_, pair_fz_, pair_ft_;
     // sqrt of each pair's effective mass, for the dashpots; refreshed when the list is
     // rebuilt or a mass changes (0 for two immovable bodies).
