@@ -107,11 +107,15 @@ for c in $cases; do
     "$tool" prepare --disks "$n" --out "$dir" > "$dir.case.json"
     for r in $(seq 1 "$rounds"); do
         for kind in bonded unbonded; do
-            OMP_NUM_THREADS=1 taskset -c "$core" "$tool" time --disks "$n" --kind "$kind" --steps "$steps" |
-                python3 -c 'import json,sys; d=json.load(sys.stdin); d["processes"]=1; print(json.dumps(d))' >> "$raw"
+            # The output is kept and read after the run, never piped into a reader that
+            # starts beside it: an interpreter starting up on a core takes it from the
+            # threads (a quarter of a second of a python3 behind a shim slowed two-thread
+            # runs of half a second by a third).
+            out="$(OMP_NUM_THREADS=1 taskset -c "$core" "$tool" time --disks "$n" --kind "$kind" --steps "$steps")"
+            python3 -c 'import json,sys; d=json.loads(sys.argv[1]); d["processes"]=1; print(json.dumps(d))' "$out" >> "$raw"
             if [ "$cores" -gt 1 ] && [ "${MDEM_THREADS_ROWS:-1}" = 1 ]; then
-                OMP_NUM_THREADS=2 "$tool" time --disks "$n" --kind "$kind" --steps "$steps" |
-                    python3 -c 'import json,sys; d=json.load(sys.stdin); d["processes"]=2; print(json.dumps(d))' >> "$raw"
+                out="$(OMP_NUM_THREADS=2 "$tool" time --disks "$n" --kind "$kind" --steps "$steps")"
+                python3 -c 'import json,sys; d=json.loads(sys.argv[1]); d["processes"]=2; print(json.dumps(d))' "$out" >> "$raw"
             fi
         done
         run_lammps "$dir" "$steps" 1 "$n"

@@ -176,14 +176,15 @@ for (disks, kind, threads), agg in all_rows:
 L.append("")
 L.append("Share of the step per stage (World::profiling, one untimed window; one thread):")
 L.append("")
-L.append("| disks | step | neighbours | contacts | walls | bonds | integrate | other |")
-L.append("|---:|---|---:|---:|---:|---:|---:|---:|")
+L.append("| disks | step | neighbours | contacts | walls | bonds | integrate | wait | other |")
+L.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|")
 for (disks, kind, threads), agg in all_rows:
     if threads != 1:
         continue
     m = agg["median"]
     L.append(f"| {disks:,} | {kind} | {m['pct_neighbours']:.1f} % | {m['pct_contacts']:.1f} % | "
-             f"{m['pct_walls']:.1f} % | {m['pct_bonds']:.1f} % | {m['pct_integrate']:.1f} % | {m['pct_other']:.1f} % |")
+             f"{m['pct_walls']:.1f} % | {m['pct_bonds']:.1f} % | {m['pct_integrate']:.1f} % | "
+             f"{m.get('pct_wait', 0.0):.1f} % | {m['pct_other']:.1f} % |")
 L.append("")
 L.append(f"## The paper's case b: `mdem run examples/cliff_modified.toml --profile -q` (core {core})")
 L.append("")

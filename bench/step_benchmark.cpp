@@ -243,7 +243,7 @@ void run_steps(benchmark::State &state, StepKind kind) {
     const auto pct = [&](double s) { return total > 0.0 ? 100.0 * s / total : 0.0; };
     // The stages by name (StageProfile::names); what is not listed counts as other.
     double listed = 0.0;
-    for (const char *stage : {"neighbours", "contacts", "walls", "bonds", "integrate"}) {
+    for (const char *stage : {"neighbours", "contacts", "walls", "bonds", "integrate", "wait"}) {
         const auto &names = mdem::StageProfile::names;
         const auto k = static_cast<std::size_t>(
             std::find_if(names.begin(), names.end(),

@@ -16,3 +16,12 @@ mdem_add_gtest(mdem_unit_tests unit/*.cpp)
 mdem_add_gtest(mdem_physics_tests physics/*.cpp)
 mdem_add_gtest(mdem_regression_tests regression/*.cpp)
 add_subdirectory(cli)
+
+# The same thread-count tests when the runtime gives fewer threads than asked for (two at
+# most): the ranges of work are then shared among the threads there are, never skipped.
+add_test(NAME Determinism.UnderAThreadLimitOfTwo
+         COMMAND mdem_regression_tests --gtest_filter=Determinism.*)
+add_test(NAME PairSearch.UnderAThreadLimitOfTwo
+         COMMAND mdem_unit_tests --gtest_filter=PairSearch.*)
+set_tests_properties(Determinism.UnderAThreadLimitOfTwo PairSearch.UnderAThreadLimitOfTwo
+                     PROPERTIES ENVIRONMENT OMP_THREAD_LIMIT=2)

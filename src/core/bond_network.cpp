@@ -1,7 +1,6 @@
 #include "core/bond_network.hpp"
 
 #include "core/pair_search.hpp"
-#include "core/threads.hpp"
 
 #include <algorithm>
 #include <numbers>
@@ -66,28 +65,13 @@ void BondNetwork::set_theta_ref(const ParticleStore &p) {
         theta_ref_.clear();
 }
 
-// The first pass: each bond's force, torques and break check into its own slots, in
-// parallel. Returns whether any bond breaks.
-template <bool Corotational> bool BondNetwork::bond_forces(const ParticleStore &p, bool breakable) {
-    const auto nb = static_cast<std::ptrdiff_t>(bonds_.size());
-    if constexpr (Corotational) {
-        const auto n = static_cast<std::ptrdiff_t>(p.size());
-        cos_a_.resize(p.size());
-        sin_a_.resize(p.size());
-        tq_.resize(2 * bonds_.size());
-#pragma omp parallel for schedule(static) if (parallel_worth(n))
-        for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-            const auto i = static_cast<std::size_t>(ii);
-            const double a = p.theta[i] - theta_ref_[i];
-            cos_a_[i] = std::cos(a);
-            sin_a_[i] = std::sin(a);
-        }
-    }
-    int any_broken = 0;
-#pragma omp parallel for schedule(static) reduction(| : any_broken) if (parallel_worth(nb))
-    for (std::ptrdiff_t kk = 0; kk < nb; ++kk) {
-        const auto k = static_cast<std::size_t>(kk);
-        broken_[k] = 0;
+// The first pass over bonds [begin, end): each bond's force (and, corotational, torques) into
+// its own slots, and its break check; a bond that breaks is marked dead, exerts nothing from
+// this step on, and its event goes to `events`.
+template <bool Corotational>
+void BondNetwork::bond_forces(const ParticleStore &p, std::size_t begin, std::size_t end,
+                              bool breakable, double time, std::vector<CrackEvent> &events) {
+    for (std::size_t k = begin; k < end; ++k) {
         if (dead_[k]) {
             clear_slot<Corotational>(k);
             continue;
@@ -113,26 +97,24 @@ template <bool Corotational> bool BondNetwork::bond_forces(const ParticleStore &
         }
         fx_[k] = f.fx;
         fz_[k] = f.fz;
-        const bool breaks = breakable && f.broken != BreakMode::none;
-        broken_[k] = breaks ? static_cast<std::uint8_t>(f.broken) : 0;
-        any_broken |= breaks ? 1 : 0;
-        if (breaks)
-            clear_slot<Corotational>(k); // no force from the step it breaks on
+        if (!breakable || f.broken == BreakMode::none)
+            continue;
+        clear_slot<Corotational>(k); // no force from the step it breaks on
+        dead_[k] = 1;
+        const double blen = std::sqrt(bx * bx + bz * bz);
+        events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
+                          0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, blen / b.dlen - 1.0,
+                          f.broken});
     }
-    return any_broken != 0;
 }
 
-// Two passes, as for the contacts: each bond's force and break check into its own slot, in
-// parallel; then each disk sums the forces of its intact bonds in bond order. The events
-// and the removal of broken bonds are done after the first pass, in bond order, so that
-// nothing depends on the number of threads.
+// Two passes, as for the contacts: each bond's force and break check into its own slot;
+// then each disk sums the forces of its intact bonds in bond order. The events are kept in
+// bond order, so that nothing depends on the number of threads.
 void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
                           std::vector<CrackEvent> &events) {
     compute_slots(p, time, breakable, events);
-    const auto n = static_cast<std::ptrdiff_t>(p.size());
-#pragma omp parallel for schedule(static) if (parallel_worth(n))
-    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
+    for (std::size_t i = 0; i < p.size(); ++i) {
         double fx = p.fx[i], fz = p.fz[i], tq = p.torque[i];
         add_forces(i, fx, fz, tq);
         p.fx[i] = fx;
@@ -143,32 +125,62 @@ void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
 
 void BondNetwork::compute_slots(const ParticleStore &p, double time, bool breakable,
                                 std::vector<CrackEvent> &events) {
+    begin_step(p.size(), 1);
+    angles(p, 0, p.size());
+    forces(p, 0, slots(), breakable, time, 0);
+    end_step(events);
+}
+
+void BondNetwork::begin_step(std::size_t disks, int threads) {
+    if (!incidence_valid_ || !incidence_.built_for(disks))
+        build_incidence(disks);
     fx_.resize(bonds_.size());
     fz_.resize(bonds_.size());
-    broken_.resize(bonds_.size());
     dead_.resize(bonds_.size(), 0);
-    if (!incidence_valid_ || !incidence_.built_for(p.size()))
-        build_incidence(p.size());
-    const bool any_broken =
-        law_.corotational ? bond_forces<true>(p, breakable) : bond_forces<false>(p, breakable);
-    if (!any_broken)
-        return;
-    // The breaks of this step, recorded in bond order.
-    for (std::size_t k = 0; k < bonds_.size(); ++k) {
-        if (!broken_[k])
-            continue;
-        const Bond &b = bonds_[k];
-        const auto mode = static_cast<BreakMode>(broken_[k]);
-        const double bx = p.x[b.j] - p.x[b.i];
-        const double bz = p.z[b.j] - p.z[b.i];
-        const double blen = std::sqrt(bx * bx + bz * bz);
-        events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
-                          0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, blen / b.dlen - 1.0,
-                          mode});
-        (mode == BreakMode::tension ? tension_ : shear_) += 1;
-        dead_[k] = 1;
-        ++dead_count_;
+    if (law_.corotational) {
+        cos_a_.resize(disks);
+        sin_a_.resize(disks);
+        tq_.resize(2 * bonds_.size());
     }
+    thread_events_.resize(static_cast<std::size_t>(std::max(threads, 1)));
+    for (auto &e : thread_events_)
+        e.clear();
+}
+
+void BondNetwork::angles(const ParticleStore &p, std::size_t begin, std::size_t end) {
+    if (!law_.corotational)
+        return;
+    for (std::size_t i = begin; i < end; ++i) {
+        const double a = p.theta[i] - theta_ref_[i];
+        cos_a_[i] = std::cos(a);
+        sin_a_[i] = std::sin(a);
+    }
+}
+
+void BondNetwork::forces(const ParticleStore &p, std::size_t begin, std::size_t end, bool breakable,
+                         double time, int thread) {
+    auto &events = thread_events_[static_cast<std::size_t>(thread)];
+    if (law_.corotational)
+        bond_forces<true>(p, begin, end, breakable, time, events);
+    else
+        bond_forces<false>(p, begin, end, breakable, time, events);
+}
+
+void BondNetwork::end_step(std::vector<CrackEvent> &events) {
+    for (const auto &part : thread_events_) {
+        for (const CrackEvent &e : part) {
+            events.push_back(e);
+            (e.mode == BreakMode::tension ? tension_ : shear_) += 1;
+            ++dead_count_;
+        }
+    }
+}
+
+std::size_t BondNetwork::first_bond_of(std::size_t i) const {
+    return static_cast<std::size_t>(
+        std::lower_bound(bonds_.begin(), bonds_.end(), i,
+                         [](const Bond &b, std::size_t disk) { return b.i < disk; }) -
+        bonds_.begin());
 }
 
 void BondNetwork::compact() const {

@@ -118,6 +118,19 @@ public:
     // sums their contacts and bonds.
     void compute_slots(const ParticleStore &p, double time, bool breakable,
                        std::vector<CrackEvent> &events);
+    // compute_slots in pieces, for a caller that runs them on its own threads: begin_step
+    // once; then, corotational law only, angles() for every range of disks, and a barrier;
+    // then forces() for every range of bonds, each range by one thread t; then end_step once,
+    // which appends the breaks to `events` in bond order (the threads' ranges in order).
+    void begin_step(std::size_t disks, int threads);
+    void angles(const ParticleStore &p, std::size_t begin, std::size_t end);
+    void forces(const ParticleStore &p, std::size_t begin, std::size_t end, bool breakable,
+                double time, int thread);
+    void end_step(std::vector<CrackEvent> &events);
+    // The bonds in the list now, broken ones awaiting removal included (the ranges of
+    // forces() are within it), and the first of them whose first disk is i or after.
+    std::size_t slots() const { return bonds_.size(); }
+    std::size_t first_bond_of(std::size_t i) const;
     void add_forces(std::size_t i, double &fx, double &fz, double &tq) const {
         // A broken or dead bond's slot holds zeros, which leave the sums as they were.
         incidence_.add_forces(i, fx_.data(), fz_.data(), fx, fz,
@@ -154,7 +167,9 @@ private:
     // nothing to any sum.
     void compact() const;
     void set_theta_ref(const ParticleStore &p);
-    template <bool Corotational> bool bond_forces(const ParticleStore &p, bool breakable);
+    template <bool Corotational>
+    void bond_forces(const ParticleStore &p, std::size_t begin, std::size_t end, bool breakable,
+                     double time, std::vector<CrackEvent> &events);
     // A bond that exerts nothing this step: zero force (and torques) in its slots.
     template <bool Corotational> void clear_slot(std::size_t k) {
         fx_[k] = fz_[k] = 0.0;
@@ -167,9 +182,10 @@ private:
     mutable std::vector<std::uint8_t> dead_; // 1: broken, awaiting removal
     mutable std::size_t dead_count_ = 0;
     mutable bool incidence_valid_ = false;
-    // Each bond's force this step and its break this step (a BreakMode, 0 when none).
+    // Each bond's force this step.
     std::vector<double> fx_, fz_;
-    std::vector<std::uint8_t> broken_;
+    // The breaks of this step found by each thread, in bond order.
+    std::vector<std::vector<CrackEvent>> thread_events_;
     // Corotational law: the reference rotations, each disk's cos and sin of its rotation
     // since then (this step), each bond's torque b x F on the pair (N m).
     std::vector<double> theta_ref_, cos_a_, sin_a_, tq_;

@@ -105,14 +105,18 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad) {
     candidates_.resize(static_cast<std::size_t>(threads));
 #pragma omp parallel num_threads(threads)
     {
-        const auto t = static_cast<std::size_t>(thread_index());
+        // Range r of the disks into part r; each thread takes the ranges t, t + team, ...:
+        // one each, unless the runtime gave fewer threads than asked for.
         const auto nt = static_cast<std::size_t>(threads);
-        std::vector<IndexPair> &mine = local_[t];
-        mine.clear();
-        std::vector<IndexPair> &candidates = candidates_[t];
-        for (std::size_t i = t * n / nt; i < (t + 1) * n / nt; ++i)
-            if (p.active[i])
-                find_for(i, mine, candidates);
+        const auto team = static_cast<std::size_t>(team_size());
+        std::vector<IndexPair> &candidates = candidates_[static_cast<std::size_t>(thread_index())];
+        for (auto r = static_cast<std::size_t>(thread_index()); r < nt; r += team) {
+            std::vector<IndexPair> &mine = local_[r];
+            mine.clear();
+            for (std::size_t i = r * n / nt; i < (r + 1) * n / nt; ++i)
+                if (p.active[i])
+                    find_for(i, mine, candidates);
+        }
     }
 }
 

@@ -22,6 +22,15 @@ template <class N> constexpr bool parallel_worth(N items) {
     return items >= N{4096};
 }
 
+// The number of threads in the current parallel region (1 outside one).
+inline int team_size() {
+#if defined(_OPENMP)
+    return omp_get_num_threads();
+#else
+    return 1;
+#endif
+}
+
 inline int thread_index() {
 #if defined(_OPENMP)
     return omp_get_thread_num();

@@ -80,7 +80,7 @@ void World::initialise() {
 // current pairs; then the forces, which all read the same positions and velocities at t:
 // each contact's force and each bond's force (with its break check) into their own slots,
 // then one pass in which each disk sums, from a clean slate (the viscous term), its
-// contacts and then its bonds (eq. 12), then the walls add theirs; then one semi-implicit
+// contacts and then its bonds (eq. 12), adds its walls' and is moved by one semi-implicit
 // Euler update to t + dt.
 void World::step() {
     if (!initialised_)
@@ -95,34 +95,124 @@ void World::step() {
         StageTimer t(profiling, sec[1]);
         nlist_.update(particles);
     }
-    {
-        StageTimer t(profiling, sec[2]);
-        compute_contact_slots();
-    }
-    {
-        StageTimer t(profiling, sec[4]);
-        if (bonds_.formed())
-            bonds_.compute_slots(particles, time_, bonds_breakable && !hold_schedule, events_);
-    }
-    {
-        StageTimer t(profiling, sec[2]);
-        if (bonds_.formed())
-            sum_pair_forces<true>();
-        else
-            sum_pair_forces<false>();
-    }
-    {
-        StageTimer t(profiling, sec[3]);
-        compute_walls();
-    }
-    {
-        StageTimer t(profiling, sec[5]);
-        integrate();
-    }
+    forces_and_update();
     ++steps_;
     time_ = static_cast<double>(steps_) * def_.dt; // no accumulated rounding
     if ((steps_ & 63U) == 0)
         deactivate_fallen();
+}
+
+// Each thread takes a range of disks (split_), the pairs and bonds whose first disk is in
+// it, and its disks near the walls. Before the barrier a thread reads any disk's state and
+// writes its own pairs' and bonds' slots; after it, it reads the slots of any pair of its
+// disks and writes its own disks only. So no thread reads what another writes in the same
+// half, and a disk's result does not depend on the ranges.
+void World::forces_and_update() {
+    using clock = std::chrono::steady_clock;
+    auto &p = particles;
+    auto &sec = profile_.seconds;
+    const std::size_t n = p.size();
+    const bool bonded = bonds_.formed();
+    const bool corotational = bonded && bonds_.law().corotational;
+    const bool breakable = bonds_breakable && !hold_schedule;
+    const int threads = parallel_worth(n) ? thread_count() : 1;
+    const bool timed = threads > 1 || profiling;
+    const auto prep = profiling ? clock::now() : clock::time_point{};
+    split_pairs_.prepare(n, threads);
+    split_disks_.prepare(n, threads);
+    prepare_contacts();
+    prepare_walls();
+    if (bonded)
+        bonds_.begin_step(n, threads);
+    const auto tt = static_cast<std::size_t>(threads);
+    pair_cut_.resize(tt + 1);
+    bond_cut_.resize(tt + 1);
+    wall_cut_.resize(tt + 1);
+    const auto &pairs = nlist_.pairs();
+    for (std::size_t t = 0; t <= tt; ++t) {
+        const std::size_t c = t < tt ? split_pairs_.begin(static_cast<int>(t)) : n;
+        const std::size_t d = t < tt ? split_disks_.begin(static_cast<int>(t)) : n;
+        pair_cut_[t] = static_cast<std::size_t>(
+            std::lower_bound(pairs.begin(), pairs.end(), c,
+                             [](const PairContact &pc, std::size_t i) { return pc.i < i; }) -
+            pairs.begin());
+        bond_cut_[t] = bonded ? bonds_.first_bond_of(c) : 0;
+        wall_cut_[t] = static_cast<std::size_t>(
+            std::lower_bound(wall_near_.begin(), wall_near_.end(), d) - wall_near_.begin());
+    }
+    const auto start = timed ? clock::now() : clock::time_point{};
+    if (profiling)
+        sec[2] += std::chrono::duration<double>(start - prep).count();
+    const auto seconds = [](clock::time_point a, clock::time_point b) {
+        return std::chrono::duration<double>(b - a).count();
+    };
+    const auto now = [timed] { return timed ? clock::now() : clock::time_point{}; };
+    // The main thread's times per stage: contacts, bonds, walls, integrate.
+    std::array<double, 4> main{};
+#pragma omp parallel num_threads(threads) if (threads > 1)
+    {
+        // Each thread takes the ranges t, t + team, ...: one each, unless the runtime gave
+        // fewer threads than asked for, when some take more.
+        const int t = thread_index(), team = team_size();
+        std::array<double, 4> own{};
+        for (int r = t; r < threads; r += team) {
+            const auto ru = static_cast<std::size_t>(r);
+            const auto t0 = now();
+            contact_slots(pair_cut_[ru], pair_cut_[ru + 1]);
+            if (corotational)
+                bonds_.angles(p, split_pairs_.begin(r), split_pairs_.end(r));
+            const double busy = seconds(t0, now());
+            split_pairs_.record(r, busy);
+            own[0] += busy;
+        }
+        if (corotational) {
+#pragma omp barrier
+        }
+        for (int r = t; bonded && r < threads; r += team) {
+            const auto ru = static_cast<std::size_t>(r);
+            const auto t0 = now();
+            bonds_.forces(p, bond_cut_[ru], bond_cut_[ru + 1], breakable, time_, r);
+            const double busy = seconds(t0, now());
+            split_pairs_.record(r, split_pairs_.recorded(r) + busy);
+            own[1] += busy;
+        }
+#pragma omp barrier
+        for (int r = t; r < threads; r += team) {
+            const auto ru = static_cast<std::size_t>(r);
+            const std::size_t begin = split_disks_.begin(r), end = split_disks_.end(r);
+            const auto t0 = now();
+            if (bonded)
+                sum_pair_forces<true>(begin, end);
+            else
+                sum_pair_forces<false>(begin, end);
+            const auto t1 = now();
+            compute_walls(wall_cut_[ru], wall_cut_[ru + 1]);
+            const auto t2 = now();
+            integrate(begin, end);
+            const auto t3 = now();
+            split_disks_.record(r, seconds(t0, t3));
+            own[0] += seconds(t0, t1);
+            own[2] += seconds(t1, t2);
+            own[3] += seconds(t2, t3);
+        }
+        if (t == 0)
+            main = own;
+    }
+    if (profiling) {
+        sec[2] += main[0];
+        sec[4] += main[1];
+        sec[3] += main[2];
+        sec[5] += main[3];
+        // The main thread's time in the pass that was not its own work.
+        const double busy = main[0] + main[1] + main[2] + main[3];
+        sec[6] += std::max(0.0, seconds(start, clock::now()) - busy);
+    }
+    if (threads > 1) {
+        split_pairs_.rebalance();
+        split_disks_.rebalance();
+    }
+    if (bonded)
+        bonds_.end_step(events_);
 }
 
 void World::apply_schedule() {
@@ -173,21 +263,22 @@ void World::refresh_pair_masses() {
 // once into the pair's own slot (and its history updated there; zero when the pair does not
 // touch) here; sum_pair_forces then has each disk sum the forces of its pairs in pair order
 // (core/incidence.hpp).
-void World::compute_contact_slots() {
-    auto &p = particles;
-    const ContactLaw &law = def_.contact;
-    const double dt = def_.dt;
-    auto &pairs = nlist_.pairs();
-    const auto np = static_cast<std::ptrdiff_t>(pairs.size());
-    if (sqrt_meff_rebuild_ != nlist_.rebuilds() || sqrt_meff_masses_ != p.mass_version ||
+void World::prepare_contacts() {
+    const auto &pairs = nlist_.pairs();
+    if (sqrt_meff_rebuild_ != nlist_.rebuilds() || sqrt_meff_masses_ != particles.mass_version ||
         pair_sqrt_meff_.size() != pairs.size())
         refresh_pair_masses();
     pair_fx_.resize(pairs.size());
     pair_fz_.resize(pairs.size());
     pair_ft_.resize(pairs.size());
-#pragma omp parallel for schedule(static) if (parallel_worth(np))
-    for (std::ptrdiff_t kk = 0; kk < np; ++kk) {
-        const auto k = static_cast<std::size_t>(kk);
+}
+
+void World::contact_slots(std::size_t begin, std::size_t end) {
+    const auto &p = particles;
+    const ContactLaw &law = def_.contact;
+    const double dt = def_.dt;
+    auto &pairs = nlist_.pairs();
+    for (std::size_t k = begin; k < end; ++k) {
         PairContact &pc = pairs[k];
         const std::uint32_t i = pc.i, j = pc.j;
         pair_fx_[k] = pair_fz_[k] = pair_ft_[k] = 0.0;
@@ -221,14 +312,11 @@ void World::compute_contact_slots() {
 // then (Bonds) its bonds in bond order. A pair that does not touch adds +0.0, which leaves
 // every sum as it was (a sum that starts at +0.0 never becomes -0.0), so the result is that
 // of skipping it; a broken bond's zeros likewise.
-template <bool Bonds> void World::sum_pair_forces() {
+template <bool Bonds> void World::sum_pair_forces(std::size_t begin, std::size_t end) {
     auto &p = particles;
     const Incidence &inc = nlist_.incidence();
-    const auto n = static_cast<std::ptrdiff_t>(p.size());
     const double c = def_.viscosity;
-#pragma omp parallel for schedule(static) if (parallel_worth(n))
-    for (std::ptrdiff_t ii = 0; ii < n; ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
+    for (std::size_t i = begin; i < end; ++i) {
         const double ri = p.r[i];
         // The step's forces start here: the viscous term (zero by default), no torque.
         double fx = c > 0.0 ? -c * p.vx[i] : 0.0, fz = c > 0.0 ? -c * p.vz[i] : 0.0, tq = 0.0;
@@ -263,29 +351,31 @@ void World::find_disks_near_walls() {
     wall_near_u_ = u;
 }
 
-void World::compute_walls() {
-    auto &p = particles;
-    const ContactLaw &law = def_.contact;
-    const double dt = def_.dt;
-    const std::size_t n = p.size();
-    const double u = base_u_, vw = base_v_; // the walls move with the base
-    const double x_right = def_.box.width + u;
-    const double floor_end = def_.box.width + def_.box.floor_length + u;
-    const double top = def_.box.height;
+void World::prepare_walls() {
+    const std::size_t n = particles.size();
     for (std::size_t w = 0; w < wall_count; ++w) {
         if (!wall_on_[w] && !wall_s_clear_[w])
             std::fill(wall_s_[w].begin(), wall_s_[w].end(), 0.0);
         wall_s_clear_[w] = !wall_on_[w];
     }
     if (wall_near_rebuild_ != nlist_.rebuilds() || wall_near_n_ != n ||
-        std::abs(u - wall_near_u_) > 0.5 * nlist_.skin())
+        std::abs(base_u_ - wall_near_u_) > 0.5 * nlist_.skin())
         find_disks_near_walls();
-    // One pass over the disks that can reach a wall (one thread barrier), the walls in a
-    // fixed order in each. Any other disk is out of reach, its histories zero already.
-    const auto nn = static_cast<std::ptrdiff_t>(wall_near_.size());
-#pragma omp parallel for schedule(static) if (parallel_worth(nn))
-    for (std::ptrdiff_t ii = 0; ii < nn; ++ii) {
-        const std::size_t i = wall_near_[static_cast<std::size_t>(ii)];
+}
+
+// The walls' forces on the disks wall_near_[begin, end) (each thread those of its own
+// disks), the walls in a fixed order in each. Any other disk is out of reach, its histories
+// zero already.
+void World::compute_walls(std::size_t begin, std::size_t end) {
+    auto &p = particles;
+    const ContactLaw &law = def_.contact;
+    const double dt = def_.dt;
+    const double u = base_u_, vw = base_v_; // the walls move with the base
+    const double x_right = def_.box.width + u;
+    const double floor_end = def_.box.width + def_.box.floor_length + u;
+    const double top = def_.box.height;
+    for (std::size_t ii = begin; ii < end; ++ii) {
+        const std::size_t i = wall_near_[ii];
         if (p.fixed[i] || p.driven[i])
             continue; // lost or driven since the list was found
         for (std::size_t w = 0; w < wall_count; ++w) {
@@ -337,16 +427,13 @@ void World::compute_walls() {
 
 // Semi-implicit (symplectic) Euler, eq. 13: v(t+dt) = v(t) + dt F(t)/m, then
 // x(t+dt) = x(t) + dt v(t+dt); the same for the rotation.
-void World::integrate() {
+void World::integrate(std::size_t begin, std::size_t end) {
     auto &p = particles;
-    const std::size_t n = p.size();
     const double dt = def_.dt;
     // The inertial input: the frame of the base, with the body force -m a(t).
     const double gx = def_.gx - (def_.shaking_input == ShakingInput::inertial ? base_a_ : 0.0);
     const double gz = def_.gz;
-#pragma omp parallel for schedule(static) if (parallel_worth(static_cast <std::ptrdiff_t>(n)))
-    for (std::ptrdiff_t ii = 0; ii < static_cast<std::ptrdiff_t>(n); ++ii) {
-        const auto i = static_cast<std::size_t>(ii);
+    for (std::size_t i = begin; i < end; ++i) {
         // Selects, not a branch, so that the loop vectorises: fixed and driven disks keep
         // their state (the schedule moves the driven ones).
         const bool moves = (p.fixed[i] | p.driven[i]) == 0;

@@ -8,6 +8,7 @@
 #include "core/contact_law.hpp"
 #include "core/neighbour_list.hpp"
 #include "core/particle_store.hpp"
+#include "core/work_split.hpp"
 
 #include <algorithm>
 #include <array>
@@ -64,9 +65,10 @@ struct WorldDef {
 
 // Seconds spent in each stage of step(), summed over the run.
 struct StageProfile {
-    static constexpr std::size_t count = 6;
+    // "wait": the main thread's time at the step's thread barriers, waiting for the others.
+    static constexpr std::size_t count = 7;
     static constexpr std::array<const char *, count> names = {
-        "schedule", "neighbours", "contacts", "walls", "bonds", "integrate"};
+        "schedule", "neighbours", "contacts", "walls", "bonds", "integrate", "wait"};
     std::array<double, count> seconds{};
 };
 
@@ -170,10 +172,15 @@ public:
 
 private:
     void apply_schedule();
-    void compute_contact_slots();
-    template <bool Bonds> void sum_pair_forces();
-    void compute_walls();
-    void integrate();
+    // The forces and the update to t + dt, in one pass of the threads over their ranges of
+    // disks (WorkSplit), with one barrier between the pair forces and their sums.
+    void forces_and_update();
+    void prepare_contacts();
+    void contact_slots(std::size_t begin, std::size_t end);
+    template <bool Bonds> void sum_pair_forces(std::size_t begin, std::size_t end);
+    void prepare_walls();
+    void compute_walls(std::size_t begin, std::size_t end);
+    void integrate(std::size_t begin, std::size_t end);
     void deactivate_fallen();
 
     WorldDef def_;
@@ -205,6 +212,13 @@ private:
     std::size_t lost_ = 0;
     bool initialised_ = false;
     StageProfile profile_;
+    // The disks cut among the threads twice: for the pair and bond forces (the pairs and
+    // bonds whose first disk is in a thread's range), and for the sums, walls and update
+    // (the disks of the range). The two halves of the pass cost differently per disk
+    // (pairs per disk vary through a packing), so each is balanced by its own times.
+    WorkSplit split_pairs_, split_disks_;
+    // Each thread's first pair and bond, and first disk near a wall.
+    std::vector<std::size_t> pair_cut_, bond_cut_, wall_cut_;
 };
 
 // Stability of the explicit scheme for a disk: the largest dt for which semi-implicit Euler

@@ -1,6 +1,8 @@
-// Determinism: the same scenario gives bit-identical states whatever the number of threads
-// and run after run. The scene is large enough (about 10 000 disks) for every parallel loop
-// of the core to run threaded, with contacts, bonds breaking, walls and base shaking.
+// Determinism: the same scenario gives bit-identical states and crack events whatever the
+// number of threads and run after run. The scene is large enough (about 10 000 disks) for
+// every parallel loop of the core to run threaded, with contacts, bonds breaking, walls and
+// base shaking. Five threads on a machine of fewer cores take turns, so their times and with
+// them the cuts between their ranges of disks (core/work_split.hpp) move from step to step.
 #include "core/threads.hpp"
 #include "scenario/builder.hpp"
 
@@ -49,19 +51,27 @@ std::uint64_t run_with(int threads, const char *frame) {
     s.shaking.amplitude = 8.0;
     const Assembly a = make_assembly(s);
     BuiltWorld b = build_world(s, a);
-    for (int k = 0; k < 400; ++k)
+    std::uint64_t events = 1469598103934665603ULL;
+    for (int k = 0; k < 400; ++k) {
         b.world.step();
+        for (const CrackEvent &e : b.world.step_events()) {
+            const double v[] = {e.time, e.x, e.z, e.nx, e.nz, e.strain};
+            const std::int64_t id[] = {e.id_i, e.id_j, static_cast<std::int64_t>(e.mode)};
+            events = fnv(id, sizeof id, fnv(v, sizeof v, events));
+        }
+    }
     EXPECT_GT(b.world.particles.size(), 8192U);
     EXPECT_GT(b.world.bonds().tension_breaks() + b.world.bonds().shear_breaks(), 0U);
     set_thread_count(0);
-    return state_hash(b.world);
+    return state_hash(b.world) ^ (events * 31);
 }
 
-TEST(Determinism, ResultsAreBitIdenticalForOneTwoAndThreeThreads) {
+TEST(Determinism, ResultsAreBitIdenticalForOneTwoThreeAndFiveThreads) {
     for (const char *frame : {"fixed", "corotational"}) {
         const std::uint64_t one = run_with(1, frame);
         EXPECT_EQ(run_with(2, frame), one) << frame;
         EXPECT_EQ(run_with(3, frame), one) << frame;
+        EXPECT_EQ(run_with(5, frame), one) << frame;
         // And run after run.
         EXPECT_EQ(run_with(2, frame), one) << frame;
     }
