@@ -179,10 +179,13 @@ int prepare(std::size_t disks, const fs::path &out) {
     return 0;
 }
 
-int time_steps(std::size_t disks, const std::string &kind_s, std::uint64_t steps, bool profile) {
+int time_steps(std::size_t disks, const std::string &kind_s, std::uint64_t steps, bool profile,
+               std::uint64_t after) {
     const StepKind kind = kind_s == "bonded" ? StepKind::bonded : StepKind::unbonded;
     const TiledPacking p = bench_packing(disks);
     World w = make_world(kind, p);
+    for (std::uint64_t k = 0; k < after; ++k)
+        w.step();
     w.profiling = profile;
     const std::size_t n = mobile(w);
     const auto rebuilds0 = w.neighbours().rebuilds();
@@ -204,6 +207,7 @@ int time_steps(std::size_t disks, const std::string &kind_s, std::uint64_t steps
     j["kind"] = kind_name(kind);
     j["disks"] = n;
     j["steps"] = steps;
+    j["after"] = after;
     j["seconds"] = sec;
     j["cpu_use"] = cpu / std::max(sec, 1e-12); // below 1: the core was shared
     j["particle_steps_per_second"] =
@@ -241,7 +245,7 @@ int main(int argc, char **argv) {
     cli.require_subcommand(1);
     std::size_t disks = 20000;
     std::string out, kind = "bonded";
-    std::uint64_t steps = 1000;
+    std::uint64_t steps = 1000, after = 0;
     bool profile = false;
     auto *prep = cli.add_subcommand("prepare", "Build the packing and write the LAMMPS case");
     prep->add_option("--disks", disks, "Number of disks")->required();
@@ -252,6 +256,8 @@ int main(int argc, char **argv) {
         ->check(CLI::IsMember({"bonded", "unbonded"}));
     tim->add_option("--steps", steps, "Steps to time")->required();
     tim->add_flag("--profile", profile, "Add the time per stage");
+    tim->add_option("--after", after,
+                    "Untimed steps before the timed ones (the state of a run under way)");
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError &e) {
@@ -260,7 +266,7 @@ int main(int argc, char **argv) {
     try {
         if (prep->parsed())
             return prepare(disks, out);
-        return time_steps(disks, kind, steps, profile);
+        return time_steps(disks, kind, steps, profile, after);
     } catch (const std::exception &e) {
         std::cerr << "mdem_bench_case: error: " << e.what() << "\n";
         return 1;
