@@ -5,6 +5,8 @@
 // the same as a serial loop over the pairs that adds to both disks.
 #pragma once
 
+#include "core/threads.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -14,24 +16,62 @@ namespace mdem {
 class Incidence {
 public:
     // Builds the table for n disks from `count` pairs whose disks are first(k), second(k).
+    // The pairs are cut into one range per thread; each counts its pairs' entries per disk,
+    // the counts give each (disk, range) its place, and each range writes its entries there
+    // in increasing k. Ranges in order and k in order within each: every disk's entries come
+    // out in increasing k, the same table for any number of threads.
     template <class First, class Second>
     void build(std::size_t n, std::size_t count, First first, Second second) {
-        // Disk i's count goes to start_[i + 2]; the running sums make start_[i + 1] the start
-        // of disk i. Filling disk i advances start_[i + 1] to its end, which is the start of
-        // disk i + 1 and where it belongs; the last element is then left over.
-        start_.assign(n + 2, 0);
-        for (std::size_t k = 0; k < count; ++k) {
-            ++start_[first(k) + 2];
-            ++start_[second(k) + 2];
-        }
-        for (std::size_t i = 1; i <= n; ++i)
-            start_[i + 1] += start_[i];
+        const int threads = parallel_worth(count) ? thread_count() : 1;
+        const auto nt = static_cast<std::size_t>(threads);
+        counts_.resize(nt);
+        start_.assign(n + 1, 0);
         entry_.resize(2 * count);
-        for (std::size_t k = 0; k < count; ++k) {
-            entry_[start_[first(k) + 1]++] = static_cast<std::uint32_t>(2 * k);
-            entry_[start_[second(k) + 1]++] = static_cast<std::uint32_t>(2 * k + 1);
+        const auto pairs_of = [&](std::size_t r) { return r * count / nt; };
+        const auto disks_of = [&](std::size_t r) { return r * n / nt; };
+#pragma omp parallel num_threads(threads) if (threads > 1)
+        {
+            const auto t = static_cast<std::size_t>(thread_index());
+            const auto team = static_cast<std::size_t>(team_size());
+            for (std::size_t r = t; r < nt; r += team) {
+                auto &c = counts_[r];
+                c.assign(n, 0);
+                for (std::size_t k = pairs_of(r); k < pairs_of(r + 1); ++k) {
+                    ++c[first(k)];
+                    ++c[second(k)];
+                }
+            }
+#pragma omp barrier
+            for (std::size_t r = t; r < nt; r += team)
+                for (std::size_t i = disks_of(r); i < disks_of(r + 1); ++i) {
+                    std::uint32_t sum = 0;
+                    for (std::size_t q = 0; q < nt; ++q)
+                        sum += counts_[q][i];
+                    start_[i + 1] = sum;
+                }
+#pragma omp barrier
+#pragma omp single
+            for (std::size_t i = 1; i <= n; ++i)
+                start_[i] += start_[i - 1];
+            // The place of each range's first entry of disk i, in range order.
+            for (std::size_t r = t; r < nt; r += team)
+                for (std::size_t i = disks_of(r); i < disks_of(r + 1); ++i) {
+                    std::uint32_t at = start_[i];
+                    for (std::size_t q = 0; q < nt; ++q) {
+                        const std::uint32_t c = counts_[q][i];
+                        counts_[q][i] = at;
+                        at += c;
+                    }
+                }
+#pragma omp barrier
+            for (std::size_t r = t; r < nt; r += team) {
+                auto &c = counts_[r];
+                for (std::size_t k = pairs_of(r); k < pairs_of(r + 1); ++k) {
+                    entry_[c[first(k)]++] = static_cast<std::uint32_t>(2 * k);
+                    entry_[c[second(k)]++] = static_cast<std::uint32_t>(2 * k + 1);
+                }
+            }
         }
-        start_.pop_back();
     }
     // Adds to fx, fz the forces of disk i's pairs, in order, from per-pair arrays of the force
     // on each pair's first disk (the second disk gets the opposite), and calls more(k, s)
@@ -47,10 +87,13 @@ public:
             more(k, s);
         }
     }
-    bool built_for(std::size_t n) const { return start_.size() == n + 1; }
+    bool built_for(std::size_t n) const {
+        return start_.size() == n + 1;
+    }
 
 private:
     std::vector<std::uint32_t> start_, entry_;
+    std::vector<std::vector<std::uint32_t>> counts_; // per range of pairs, scratch of build
 };
 
 } // namespace mdem

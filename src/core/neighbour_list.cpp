@@ -2,6 +2,7 @@
 
 #include "core/threads.hpp"
 
+#include <algorithm>
 #include <cstddef>
 
 namespace mdem {
@@ -25,24 +26,54 @@ bool NeighbourList::update(const ParticleStore &p) {
     return moved != 0;
 }
 
+// The search, then the history carried over by a merge of the new list with the old one
+// (both sorted by (i, j)): each part of the search (a range of disks) is merged on its own
+// thread, from the first old pair at or after its own first pair, into its place in the
+// list.
 void NeighbourList::rebuild(const ParticleStore &p) {
     ++rebuilds_;
-    x_ref_ = p.x;
-    z_ref_ = p.z;
     search_.find(p, 1.0, skin_);
     std::swap(pairs_, scratch_);
-    pairs_.resize(search_.count());
-    // Carry the contact history over: both lists are sorted by (i, j).
-    std::size_t k = 0, m = 0;
-    for (const auto &part : search_.parts()) {
-        for (const IndexPair f : part) {
-            PairContact &pc = pairs_[m++];
-            pc = {f.i, f.j, 0.0};
-            while (k < scratch_.size() &&
-                   (scratch_[k].i < f.i || (scratch_[k].i == f.i && scratch_[k].j < f.j)))
-                ++k;
-            if (k < scratch_.size() && scratch_[k].i == f.i && scratch_[k].j == f.j)
-                pc.s = scratch_[k].s;
+    const auto &parts = search_.parts();
+    const std::size_t np = parts.size();
+    part_start_.assign(np + 1, 0);
+    for (std::size_t r = 0; r < np; ++r)
+        part_start_[r + 1] = part_start_[r] + parts[r].size();
+    pairs_.resize(part_start_[np]);
+    const std::size_t n = p.size();
+    x_ref_.resize(n);
+    z_ref_.resize(n);
+    const int threads = np > 1 && parallel_worth(n) ? static_cast<int>(np) : 1;
+#pragma omp parallel num_threads(threads) if (threads > 1)
+    {
+        const auto t = static_cast<std::size_t>(thread_index());
+        const auto team = static_cast<std::size_t>(team_size());
+        for (std::size_t r = t; r < np; r += team) {
+            const std::size_t a = r * n / np, b = (r + 1) * n / np;
+            std::copy(p.x.begin() + static_cast<std::ptrdiff_t>(a),
+                      p.x.begin() + static_cast<std::ptrdiff_t>(b),
+                      x_ref_.begin() + static_cast<std::ptrdiff_t>(a));
+            std::copy(p.z.begin() + static_cast<std::ptrdiff_t>(a),
+                      p.z.begin() + static_cast<std::ptrdiff_t>(b),
+                      z_ref_.begin() + static_cast<std::ptrdiff_t>(a));
+            const auto &part = parts[r];
+            if (part.empty())
+                continue;
+            const auto before = [](const PairContact &o, const IndexPair &f) {
+                return o.i < f.i || (o.i == f.i && o.j < f.j);
+            };
+            auto k = static_cast<std::size_t>(
+                std::lower_bound(scratch_.begin(), scratch_.end(), part.front(), before) -
+                scratch_.begin());
+            std::size_t m = part_start_[r];
+            for (const IndexPair f : part) {
+                PairContact &pc = pairs_[m++];
+                pc = {f.i, f.j, 0.0};
+                while (k < scratch_.size() && before(scratch_[k], f))
+                    ++k;
+                if (k < scratch_.size() && scratch_[k].i == f.i && scratch_[k].j == f.j)
+                    pc.s = scratch_[k].s;
+            }
         }
     }
     build_incidence();

@@ -47,6 +47,7 @@ public:
 private:
     double skin_;
     std::vector<PairContact> pairs_, scratch_;
+    std::vector<std::size_t> part_start_; // where each part of the search begins in pairs_
     PairSearch search_;
     std::vector<double> x_ref_, z_ref_;
     Incidence incidence_;
