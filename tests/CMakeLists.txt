@@ -22,6 +22,6 @@ add_subdirectory(cli)
 add_test(NAME Determinism.UnderAThreadLimitOfTwo
          COMMAND mdem_regression_tests --gtest_filter=Determinism.*)
 add_test(NAME PairSearch.UnderAThreadLimitOfTwo
-         COMMAND mdem_unit_tests --gtest_filter=PairSearch.*)
+         COMMAND mdem_unit_tests --gtest_filter=PairSearch.*:Incidence.*)
 set_tests_properties(Determinism.UnderAThreadLimitOfTwo PairSearch.UnderAThreadLimitOfTwo
                      PROPERTIES ENVIRONMENT OMP_THREAD_LIMIT=2)

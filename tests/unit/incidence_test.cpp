@@ -1,0 +1,60 @@
+// The incidence table against its definition: for each disk, the pairs it takes part in, in
+// increasing pair index, with its side in each; the same for any number of threads.
+#include "core/incidence.hpp"
+#include "core/threads.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <random>
+#include <utility>
+#include <vector>
+
+namespace mdem {
+namespace {
+
+using Entry = std::pair<std::uint32_t, std::uint32_t>; // pair k, side s
+
+std::vector<std::vector<Entry>> read_table(const Incidence &inc, std::size_t n) {
+    std::vector<std::vector<Entry>> out(n);
+    const std::vector<double> zeros(1 << 20, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        double fx = 0.0, fz = 0.0;
+        inc.add_forces(i, zeros.data(), zeros.data(), fx, fz,
+                       [&](std::uint32_t k, std::uint32_t s) { out[i].emplace_back(k, s); });
+    }
+    return out;
+}
+
+TEST(Incidence, ListsEachDisksPairsInOrderForAnyThreadCount) {
+    // 9000 disks, pairs (i, j > i) among near indices, sorted by (i, j), as the lists are.
+    const std::size_t n = 9000;
+    std::mt19937 rng(7);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+    for (std::uint32_t i = 0; i < n; ++i)
+        for (std::uint32_t d = 1; d < 40 && i + d < n; ++d)
+            if (rng() % 13 == 0)
+                pairs.emplace_back(i, i + d);
+    ASSERT_GT(pairs.size(), 4096U); // enough for the threaded build
+    std::vector<std::vector<Entry>> expected(n);
+    for (std::size_t k = 0; k < pairs.size(); ++k) {
+        expected[pairs[k].first].emplace_back(static_cast<std::uint32_t>(k), 0U);
+        expected[pairs[k].second].emplace_back(static_cast<std::uint32_t>(k), 1U);
+    }
+    for (auto &e : expected)
+        std::sort(e.begin(), e.end());
+    for (int threads : {1, 2, 3, 5}) {
+        set_thread_count(threads);
+        Incidence inc;
+        inc.build(
+            n, pairs.size(), [&](std::size_t k) { return pairs[k].first; },
+            [&](std::size_t k) { return pairs[k].second; });
+        EXPECT_TRUE(inc.built_for(n));
+        EXPECT_EQ(read_table(inc, n), expected) << threads << " threads";
+    }
+    set_thread_count(0);
+}
+
+} // namespace
+} // namespace mdem
