@@ -41,6 +41,7 @@ std::size_t BondNetwork::form(const ParticleStore &p, const BondLaw &law) {
     }
     dead_.assign(bonds_.size(), 0);
     dead_count_ = 0;
+    ++layout_;
     formed_ = true;
     formed_count_ = bonds_.size();
     set_theta_ref(p);
@@ -66,45 +67,20 @@ void BondNetwork::set_theta_ref(const ParticleStore &p) {
 }
 
 // The first pass over bonds [begin, end): each bond's force (and, corotational, torques) into
-// its own slots, and its break check; a bond that breaks is marked dead, exerts nothing from
-// this step on, and its event goes to `events`.
+// its own slots (zeros for a dead bond or one that breaks now).
 template <bool Corotational>
 void BondNetwork::bond_forces(const ParticleStore &p, std::size_t begin, std::size_t end,
                               bool breakable, double time, std::vector<CrackEvent> &events) {
     for (std::size_t k = begin; k < end; ++k) {
-        if (dead_[k]) {
-            clear_slot<Corotational>(k);
-            continue;
-        }
         const Bond &b = bonds_[k];
-        const double bx = p.x[b.j] - p.x[b.i]; // eq. 4
-        const double bz = p.z[b.j] - p.z[b.i];
-        BondLaw::Result f;
-        if constexpr (Corotational) {
-            const double wi = p.r[b.i] / (p.r[b.i] + p.r[b.j]);
-            double dsx, dsz;
-            corotated_neutral(b.dx, b.dz, wi, cos_a_[b.i], sin_a_[b.i], cos_a_[b.j], sin_a_[b.j],
-                              dsx, dsz);
-            f = law_.evaluate(bx, bz, dsx, dsz, b.dlen);
-            // The force acts at the point dividing b in the ratio of the radii: torques
-            // w_i (b x F) on I and w_j (b x F) on J, whose sum balances the couple of the
-            // two forces, so the pair's angular momentum is kept.
-            const double moment = bx * f.fz - bz * f.fx;
-            tq_[2 * k] = wi * moment;
-            tq_[2 * k + 1] = (1.0 - wi) * moment;
-        } else {
-            f = law_.evaluate(bx, bz, b.dx, b.dz, b.dlen);
-        }
+        const BondPull f = pull<Corotational>(p, k, p.x[b.j] - p.x[b.i], p.z[b.j] - p.z[b.i],
+                                              breakable, time, events);
         fx_[k] = f.fx;
         fz_[k] = f.fz;
-        if (!breakable || f.broken == BreakMode::none)
-            continue;
-        clear_slot<Corotational>(k); // no force from the step it breaks on
-        dead_[k] = 1;
-        const double blen = std::sqrt(bx * bx + bz * bz);
-        events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
-                          0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, blen / b.dlen - 1.0,
-                          f.broken});
+        if constexpr (Corotational) {
+            tq_[2 * k] = f.ti;
+            tq_[2 * k + 1] = f.tj;
+        }
     }
 }
 
@@ -193,6 +169,7 @@ void BondNetwork::compact() const {
     bonds_.resize(w);
     dead_.assign(w, 0);
     dead_count_ = 0;
+    ++layout_;
     incidence_valid_ = false;
 }
 
@@ -214,6 +191,7 @@ void BondNetwork::restore(std::vector<Bond> bonds, const BondLaw &law, std::size
     law_ = law;
     dead_.assign(bonds_.size(), 0);
     dead_count_ = 0;
+    ++layout_;
     incidence_valid_ = false; // rebuilt for the disks at the next compute
     formed_ = true;
     formed_count_ = formed_count;
