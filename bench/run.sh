@@ -66,13 +66,15 @@ if [ "$cores" -gt 1 ]; then
          --benchmark_report_aggregates_only=true --benchmark_format=json)
     echo "== core $core alone, then with core $other busy"
     alone=$(taskset -c "$core" "$bench" "${one[@]}")
+    other_alone=$(taskset -c "$other" "$bench" "${one[@]}")
     taskset -c "$other" "$bench" "${one[@]}" --benchmark_repetitions=30 >/dev/null 2>&1 &
     burner=$!
     sleep 10 # its packing and warm-up, so that both time their windows together
     shared=$(taskset -c "$core" "$bench" "${one[@]}")
     kill "$burner" 2>/dev/null || true
     wait "$burner" 2>/dev/null || true
-    printf '{"alone": %s, "shared": %s}\n' "$alone" "$shared" > "$results/step_pair.json"
+    printf '{"alone": %s, "shared": %s, "other_alone": %s}\n' "$alone" "$shared" "$other_alone" \
+        > "$results/step_pair.json"
 fi
 
 echo "== the paper's case b: mdem run examples/cliff_modified.toml --profile -q (core $core)"
@@ -161,6 +163,10 @@ if os.path.exists(pair_path):
     L.append(f"- what two busy cores give here: the one-thread 1e5 unbonded step on core {core} runs at "
              f"{a / 1e6:.2f} M/s alone and {s_ / 1e6:.2f} M/s ({100 * s_ / a:.0f} %) while another copy keeps the other")
     L.append(f"  core busy, so two threads can reach at most about {2 * s_ / a:.2f}x one thread on this machine")
+    if "other_alone" in pair:
+        o = median_rate(pair["other_alone"])
+        L.append(f"- the other core alone: {o / 1e6:.2f} M/s ({100 * o / a:.0f} % of core {core}); two threads, "
+                 f"each slowed as above, can reach at most about {(1 + o / a) * s_ / a:.2f}x one thread on core {core}")
 L.append("")
 L.append("| disks | step | threads | particle-steps/s (median) | ns/particle-step | cv | CPU/wall | bytes/disk | contacts/disk | bonds/disk | rebuilds/1000 steps | breaks/step |")
 L.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
