@@ -29,8 +29,7 @@ public:
         entry_.resize(2 * count);
         const auto pairs_of = [&](std::size_t r) { return r * count / nt; };
         const auto disks_of = [&](std::size_t r) { return r * n / nt; };
-#pragma omp parallel num_threads(threads) if (threads > 1)
-        {
+        in_threads(threads, [&] {
             const auto t = static_cast<std::size_t>(thread_index());
             const auto team = static_cast<std::size_t>(team_size());
             for (std::size_t r = t; r < nt; r += team) {
@@ -71,7 +70,7 @@ public:
                     entry_[c[second(k)]++] = static_cast<std::uint32_t>(2 * k + 1);
                 }
             }
-        }
+        });
     }
     // Adds to fx, fz the forces of disk i's pairs, in order, from per-pair arrays of the force
     // on each pair's first disk (the second disk gets the opposite), and calls more(k, s)

@@ -15,12 +15,15 @@ bool NeighbourList::update(const ParticleStore &p) {
     const double limit2 = 0.25 * skin_ * skin_;
     const auto n = static_cast<std::ptrdiff_t>(p.size());
     int moved = 0;
-#pragma omp parallel for schedule(static) reduction(| : moved) if (parallel_worth(n))
-    for (std::ptrdiff_t i = 0; i < n; ++i) {
-        const double dx = p.x[static_cast<std::size_t>(i)] - x_ref_[static_cast<std::size_t>(i)];
-        const double dz = p.z[static_cast<std::size_t>(i)] - z_ref_[static_cast<std::size_t>(i)];
-        moved |= (dx * dx + dz * dz > limit2) ? 1 : 0;
-    }
+    in_threads(parallel_worth(n) ? thread_count() : 1, [&] {
+#pragma omp for schedule(static) reduction(| : moved)
+        for (std::ptrdiff_t i = 0; i < n; ++i) {
+            const auto k = static_cast<std::size_t>(i);
+            const double dx = p.x[k] - x_ref_[k];
+            const double dz = p.z[k] - z_ref_[k];
+            moved |= (dx * dx + dz * dz > limit2) ? 1 : 0;
+        }
+    });
     if (moved)
         rebuild(p);
     return moved != 0;
@@ -44,8 +47,7 @@ void NeighbourList::rebuild(const ParticleStore &p) {
     x_ref_.resize(n);
     z_ref_.resize(n);
     const int threads = np > 1 && parallel_worth(n) ? static_cast<int>(np) : 1;
-#pragma omp parallel num_threads(threads) if (threads > 1)
-    {
+    in_threads(threads, [&] {
         const auto t = static_cast<std::size_t>(thread_index());
         const auto team = static_cast<std::size_t>(team_size());
         for (std::size_t r = t; r < np; r += team) {
@@ -75,7 +77,7 @@ void NeighbourList::rebuild(const ParticleStore &p) {
                     pc.s = scratch_[k].s;
             }
         }
-    }
+    });
     build_incidence();
 }
 

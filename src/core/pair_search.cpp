@@ -103,8 +103,7 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad) {
     const int threads = parallel_worth(n) ? thread_count() : 1;
     local_.resize(static_cast<std::size_t>(threads));
     candidates_.resize(static_cast<std::size_t>(threads));
-#pragma omp parallel num_threads(threads)
-    {
+    in_threads(threads, [&] {
         // Range r of the disks into part r; each thread takes the ranges t, t + team, ...:
         // one each, unless the runtime gave fewer threads than asked for.
         const auto nt = static_cast<std::size_t>(threads);
@@ -117,7 +116,7 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad) {
                 if (p.active[i])
                     find_for(i, mine, candidates);
         }
-    }
+    });
 }
 
 } // namespace mdem

@@ -22,6 +22,21 @@ template <class N> constexpr bool parallel_worth(N items) {
     return items >= N{4096};
 }
 
+// Runs body() on `threads` threads (one parallel region; body uses thread_index() and
+// team_size(), and may hold barriers and worksharing loops), or once on this thread when
+// `threads` is 1: an OpenMP region costs about a microsecond here even when its `if` is
+// false, a twentieth of a step of the paper's cliff.
+template <class Body> void in_threads(int threads, Body &&body) {
+#if defined(_OPENMP)
+    if (threads > 1) {
+#pragma omp parallel num_threads(threads)
+        body();
+        return;
+    }
+#endif
+    body();
+}
+
 // The number of threads in the current parallel region (1 outside one).
 inline int team_size() {
 #if defined(_OPENMP)

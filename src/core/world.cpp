@@ -149,8 +149,7 @@ void World::forces_and_update() {
     const auto now = [timed] { return timed ? clock::now() : clock::time_point{}; };
     // The main thread's times per stage: contacts, bonds, walls, integrate.
     std::array<double, 4> main{};
-#pragma omp parallel num_threads(threads) if (threads > 1)
-    {
+    in_threads(threads, [&] {
         // Each thread takes the ranges t, t + team, ...: one each, unless the runtime gave
         // fewer threads than asked for, when some take more.
         const int t = thread_index(), team = team_size();
@@ -197,7 +196,7 @@ void World::forces_and_update() {
         }
         if (t == 0)
             main = own;
-    }
+    });
     if (profiling) {
         sec[2] += main[0];
         sec[4] += main[1];
@@ -249,12 +248,14 @@ void World::refresh_pair_masses() {
     const auto &pairs = nlist_.pairs();
     pair_sqrt_meff_.resize(pairs.size());
     const auto np = static_cast<std::ptrdiff_t>(pairs.size());
-#pragma omp parallel for schedule(static) if (parallel_worth(np))
-    for (std::ptrdiff_t kk = 0; kk < np; ++kk) {
-        const auto k = static_cast<std::size_t>(kk);
-        const double inv = p.inv_m[pairs[k].i] + p.inv_m[pairs[k].j];
-        pair_sqrt_meff_[k] = inv == 0.0 ? 0.0 : std::sqrt(1.0 / inv);
-    }
+    in_threads(parallel_worth(np) ? thread_count() : 1, [&] {
+#pragma omp for schedule(static)
+        for (std::ptrdiff_t kk = 0; kk < np; ++kk) {
+            const auto k = static_cast<std::size_t>(kk);
+            const double inv = p.inv_m[pairs[k].i] + p.inv_m[pairs[k].j];
+            pair_sqrt_meff_[k] = inv == 0.0 ? 0.0 : std::sqrt(1.0 / inv);
+        }
+    });
     sqrt_meff_rebuild_ = nlist_.rebuilds();
     sqrt_meff_masses_ = p.mass_version;
 }
