@@ -23,6 +23,10 @@ public:
     template <class First, class Second>
     void build(std::size_t n, std::size_t count, First first, Second second) {
         const int threads = parallel_worth(count) ? thread_count() : 1;
+        if (threads == 1) {
+            build_serial(n, count, first, second);
+            return;
+        }
         const auto nt = static_cast<std::size_t>(threads);
         counts_.resize(nt);
         start_.assign(n + 1, 0);
@@ -72,6 +76,27 @@ public:
             }
         });
     }
+    // The same table on one thread, without the counts per range: disk i's count goes to
+    // start_[i + 2]; the running sums make start_[i + 1] the start of disk i. Filling disk i
+    // advances start_[i + 1] to its end, which is the start of disk i + 1 and where it
+    // belongs; the last element is then left over.
+    template <class First, class Second>
+    void build_serial(std::size_t n, std::size_t count, First first, Second second) {
+        start_.assign(n + 2, 0);
+        for (std::size_t k = 0; k < count; ++k) {
+            ++start_[first(k) + 2];
+            ++start_[second(k) + 2];
+        }
+        for (std::size_t i = 1; i <= n; ++i)
+            start_[i + 1] += start_[i];
+        entry_.resize(2 * count);
+        for (std::size_t k = 0; k < count; ++k) {
+            entry_[start_[first(k) + 1]++] = static_cast<std::uint32_t>(2 * k);
+            entry_[start_[second(k) + 1]++] = static_cast<std::uint32_t>(2 * k + 1);
+        }
+        start_.pop_back();
+    }
+
     // Adds to fx, fz the forces of disk i's pairs, in order, from per-pair arrays of the force
     // on each pair's first disk (the second disk gets the opposite), and calls more(k, s)
     // for each pair k (s as in the entries) for whatever else the caller sums.
