@@ -102,11 +102,12 @@ void World::step() {
         deactivate_fallen();
 }
 
-// Each thread takes a range of disks (split_), the pairs and bonds whose first disk is in
-// it, and its disks near the walls. Before the barrier a thread reads any disk's state and
-// writes its own pairs' and bonds' slots; after it, it reads the slots of any pair of its
-// disks and writes its own disks only. So no thread reads what another writes in the same
-// half, and a disk's result does not depend on the ranges.
+// Each thread takes a range of disks of split_pairs_ with the pairs and bonds whose first
+// disk is in it, and a range of split_disks_ with its disks near the walls. Before the
+// barrier a thread reads any disk's state and writes its own pairs' and bonds' slots; after
+// it, it reads the slots of any pair of its disks and writes its own disks only. So no
+// thread reads what another writes in the same half, and a disk's result does not depend on
+// the ranges.
 void World::forces_and_update() {
     using clock = std::chrono::steady_clock;
     auto &p = particles;
@@ -158,11 +159,13 @@ void World::forces_and_update() {
             const auto ru = static_cast<std::size_t>(r);
             const auto t0 = now();
             contact_slots(pair_cut_[ru], pair_cut_[ru + 1]);
+            const auto t1 = now();
             if (corotational)
                 bonds_.angles(p, split_pairs_.begin(r), split_pairs_.end(r));
-            const double busy = seconds(t0, now());
-            split_pairs_.record(r, busy);
-            own[0] += busy;
+            const auto t2 = now();
+            split_pairs_.record(r, seconds(t0, t2));
+            own[0] += seconds(t0, t1);
+            own[1] += seconds(t1, t2);
         }
         if (corotational) {
 #pragma omp barrier
