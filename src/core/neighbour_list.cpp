@@ -14,19 +14,21 @@ bool NeighbourList::update(const ParticleStore &p) {
     }
     const double limit2 = 0.25 * skin_ * skin_;
     const auto n = static_cast<std::ptrdiff_t>(p.size());
-    int moved = 0;
-    in_threads(parallel_worth(n) ? thread_count() : 1, [&] {
-#pragma omp for schedule(static) reduction(| : moved)
-        for (std::ptrdiff_t i = 0; i < n; ++i) {
-            const auto k = static_cast<std::size_t>(i);
+    const int ranges = parallel_worth(n) ? thread_count() : 1;
+    moved_.assign(static_cast<std::size_t>(ranges), 0);
+    in_ranges(ranges, p.size(), [&](std::size_t begin, std::size_t end, std::size_t r) {
+        int moved = 0;
+        for (std::size_t k = begin; k < end; ++k) {
             const double dx = p.x[k] - x_ref_[k];
             const double dz = p.z[k] - z_ref_[k];
             moved |= (dx * dx + dz * dz > limit2) ? 1 : 0;
         }
+        moved_[r] = static_cast<std::uint8_t>(moved);
     });
-    if (moved)
+    const bool any = std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
+    if (any)
         rebuild(p);
-    return moved != 0;
+    return any;
 }
 
 // The search, then the history carried over by a merge of the new list with the old one
@@ -46,38 +48,34 @@ void NeighbourList::rebuild(const ParticleStore &p) {
     const std::size_t n = p.size();
     x_ref_.resize(n);
     z_ref_.resize(n);
-    const int threads = np > 1 && parallel_worth(n) ? static_cast<int>(np) : 1;
-    in_threads(threads, [&] {
-        const auto t = static_cast<std::size_t>(thread_index());
-        const auto team = static_cast<std::size_t>(team_size());
-        for (std::size_t r = t; r < np; r += team) {
-            const std::size_t a = r * n / np, b = (r + 1) * n / np;
-            std::copy(p.x.begin() + static_cast<std::ptrdiff_t>(a),
-                      p.x.begin() + static_cast<std::ptrdiff_t>(b),
-                      x_ref_.begin() + static_cast<std::ptrdiff_t>(a));
-            std::copy(p.z.begin() + static_cast<std::ptrdiff_t>(a),
-                      p.z.begin() + static_cast<std::ptrdiff_t>(b),
-                      z_ref_.begin() + static_cast<std::ptrdiff_t>(a));
-            const auto &part = parts[r];
-            if (part.empty())
-                continue;
-            const auto before = [](const PairContact &o, const IndexPair &f) {
-                return o.i < f.i || (o.i == f.i && o.j < f.j);
-            };
-            auto k = static_cast<std::size_t>(
-                std::lower_bound(scratch_.begin(), scratch_.end(), part.front(), before) -
-                scratch_.begin());
-            std::size_t m = part_start_[r];
-            for (const IndexPair f : part) {
-                PairContact &pc = pairs_[m++];
-                pc = {f.i, f.j, 0.0};
-                while (k < scratch_.size() && before(scratch_[k], f))
-                    ++k;
-                if (k < scratch_.size() && scratch_[k].i == f.i && scratch_[k].j == f.j)
-                    pc.s = scratch_[k].s;
-            }
-        }
-    });
+    // The parts of the search are its ranges of disks, in order (none when no disk is active).
+    in_ranges(static_cast<int>(std::max<std::size_t>(np, 1)), n,
+              [&](std::size_t a, std::size_t b, std::size_t r) {
+                  std::copy(p.x.begin() + static_cast<std::ptrdiff_t>(a),
+                            p.x.begin() + static_cast<std::ptrdiff_t>(b),
+                            x_ref_.begin() + static_cast<std::ptrdiff_t>(a));
+                  std::copy(p.z.begin() + static_cast<std::ptrdiff_t>(a),
+                            p.z.begin() + static_cast<std::ptrdiff_t>(b),
+                            z_ref_.begin() + static_cast<std::ptrdiff_t>(a));
+                  if (r >= np || parts[r].empty())
+                      return;
+                  const auto &part = parts[r];
+                  const auto before = [](const PairContact &o, const IndexPair &f) {
+                      return o.i < f.i || (o.i == f.i && o.j < f.j);
+                  };
+                  auto k = static_cast<std::size_t>(
+                      std::lower_bound(scratch_.begin(), scratch_.end(), part.front(), before) -
+                      scratch_.begin());
+                  std::size_t m = part_start_[r];
+                  for (const IndexPair f : part) {
+                      PairContact &pc = pairs_[m++];
+                      pc = {f.i, f.j, 0.0};
+                      while (k < scratch_.size() && before(scratch_[k], f))
+                          ++k;
+                      if (k < scratch_.size() && scratch_[k].i == f.i && scratch_[k].j == f.j)
+                          pc.s = scratch_[k].s;
+                  }
+              });
     build_incidence();
 }
 

@@ -48,6 +48,7 @@ private:
     double skin_;
     std::vector<PairContact> pairs_, scratch_;
     std::vector<std::size_t> part_start_; // where each part of the search begins in pairs_
+    std::vector<std::uint8_t> moved_;     // per range of the skin test: a disk moved too far
     PairSearch search_;
     std::vector<double> x_ref_, z_ref_;
     Incidence incidence_;

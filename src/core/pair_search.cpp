@@ -103,19 +103,14 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad) {
     const int threads = parallel_worth(n) ? thread_count() : 1;
     local_.resize(static_cast<std::size_t>(threads));
     candidates_.resize(static_cast<std::size_t>(threads));
-    in_threads(threads, [&] {
-        // Range r of the disks into part r; each thread takes the ranges t, t + team, ...:
-        // one each, unless the runtime gave fewer threads than asked for.
-        const auto nt = static_cast<std::size_t>(threads);
-        const auto team = static_cast<std::size_t>(team_size());
+    // Range r of the disks into part r.
+    in_ranges(threads, n, [&](std::size_t begin, std::size_t end, std::size_t r) {
+        std::vector<IndexPair> &mine = local_[r];
+        mine.clear();
         std::vector<IndexPair> &candidates = candidates_[static_cast<std::size_t>(thread_index())];
-        for (auto r = static_cast<std::size_t>(thread_index()); r < nt; r += team) {
-            std::vector<IndexPair> &mine = local_[r];
-            mine.clear();
-            for (std::size_t i = r * n / nt; i < (r + 1) * n / nt; ++i)
-                if (p.active[i])
-                    find_for(i, mine, candidates);
-        }
+        for (std::size_t i = begin; i < end; ++i)
+            if (p.active[i])
+                find_for(i, mine, candidates);
     });
 }
 

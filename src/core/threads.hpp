@@ -8,6 +8,8 @@
 #include <omp.h>
 #endif
 
+#include <cstddef>
+
 namespace mdem {
 
 // Sets the number of threads for the following steps; n <= 0 restores the default (the
@@ -52,6 +54,18 @@ inline int thread_index() {
 #else
     return 0;
 #endif
+}
+
+// Cuts [0, n) into `ranges` equal ranges and runs body(begin, end, r) for each, range r on
+// thread r (or on fewer threads, each taking ranges t, t + team, ...; on this one when
+// `ranges` is 1).
+template <class Body> void in_ranges(int ranges, std::size_t n, Body &&body) {
+    in_threads(ranges, [&] {
+        const auto nr = static_cast<std::size_t>(ranges);
+        const auto team = static_cast<std::size_t>(team_size());
+        for (auto r = static_cast<std::size_t>(thread_index()); r < nr; r += team)
+            body(r * n / nr, (r + 1) * n / nr, r);
+    });
 }
 
 } // namespace mdem

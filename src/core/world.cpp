@@ -251,14 +251,13 @@ void World::refresh_pair_masses() {
     const auto &pairs = nlist_.pairs();
     pair_sqrt_meff_.resize(pairs.size());
     const auto np = static_cast<std::ptrdiff_t>(pairs.size());
-    in_threads(parallel_worth(np) ? thread_count() : 1, [&] {
-#pragma omp for schedule(static)
-        for (std::ptrdiff_t kk = 0; kk < np; ++kk) {
-            const auto k = static_cast<std::size_t>(kk);
-            const double inv = p.inv_m[pairs[k].i] + p.inv_m[pairs[k].j];
-            pair_sqrt_meff_[k] = inv == 0.0 ? 0.0 : std::sqrt(1.0 / inv);
-        }
-    });
+    in_ranges(parallel_worth(np) ? thread_count() : 1, pairs.size(),
+              [&](std::size_t begin, std::size_t end, std::size_t) {
+                  for (std::size_t k = begin; k < end; ++k) {
+                      const double inv = p.inv_m[pairs[k].i] + p.inv_m[pairs[k].j];
+                      pair_sqrt_meff_[k] = inv == 0.0 ? 0.0 : std::sqrt(1.0 / inv);
+                  }
+              });
     sqrt_meff_rebuild_ = nlist_.rebuilds();
     sqrt_meff_masses_ = p.mass_version;
 }
