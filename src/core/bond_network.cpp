@@ -41,7 +41,6 @@ std::size_t BondNetwork::form(const ParticleStore &p, const BondLaw &law) {
     }
     dead_.assign(bonds_.size(), 0);
     dead_count_ = 0;
-    ++layout_;
     formed_ = true;
     formed_count_ = bonds_.size();
     set_theta_ref(p);
@@ -169,7 +168,6 @@ void BondNetwork::compact() const {
     bonds_.resize(w);
     dead_.assign(w, 0);
     dead_count_ = 0;
-    ++layout_;
     incidence_valid_ = false;
 }
 
@@ -191,7 +189,6 @@ void BondNetwork::restore(std::vector<Bond> bonds, const BondLaw &law, std::size
     law_ = law;
     dead_.assign(bonds_.size(), 0);
     dead_count_ = 0;
-    ++layout_;
     incidence_valid_ = false; // rebuilt for the disks at the next compute
     formed_ = true;
     formed_count_ = formed_count;

@@ -137,51 +137,6 @@ public:
     // forces() are within it), and the first of them whose first disk is i or after.
     std::size_t slots() const { return bonds_.size(); }
     std::size_t first_bond_of(std::size_t i) const;
-    // Bond k at the relative vector b = (bx, bz) = x_j - x_i: its force and torques, and its
-    // break check, for a caller that runs its own pass over the bonds (between begin_step
-    // and end_step, each bond by one thread). A dead bond, or one that breaks at this state
-    // (when `breakable`), gives zeros; one that breaks is marked dead, and its event goes to
-    // `events`.
-    template <bool Corotational>
-    BondPull pull(const ParticleStore &p, std::size_t k, double bx, double bz, bool breakable,
-                  double time, std::vector<CrackEvent> &events) {
-        if (dead_[k])
-            return {0.0, 0.0, 0.0, 0.0};
-        const Bond &b = bonds_[k];
-        BondLaw::Result f;
-        BondPull out{0.0, 0.0, 0.0, 0.0};
-        if constexpr (Corotational) {
-            const double wi = p.r[b.i] / (p.r[b.i] + p.r[b.j]);
-            double dsx, dsz;
-            corotated_neutral(b.dx, b.dz, wi, cos_a_[b.i], sin_a_[b.i], cos_a_[b.j], sin_a_[b.j],
-                              dsx, dsz);
-            f = law_.evaluate(bx, bz, dsx, dsz, b.dlen);
-            // The force acts at the point dividing b in the ratio of the radii: torques
-            // w_i (b x F) on I and w_j (b x F) on J, whose sum balances the couple of the
-            // two forces, so the pair's angular momentum is kept.
-            const double moment = bx * f.fz - bz * f.fx;
-            out.ti = wi * moment;
-            out.tj = (1.0 - wi) * moment;
-        } else {
-            f = law_.evaluate(bx, bz, b.dx, b.dz, b.dlen);
-        }
-        out.fx = f.fx;
-        out.fz = f.fz;
-        if (!breakable || f.broken == BreakMode::none)
-            return out;
-        dead_[k] = 1; // no force from the step it breaks on
-        const double blen = std::sqrt(bx * bx + bz * bz);
-        events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
-                          0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, blen / b.dlen - 1.0,
-                          f.broken});
-        return {0.0, 0.0, 0.0, 0.0};
-    }
-    // The events list of a thread for pull() (after begin_step for that many threads).
-    std::vector<CrackEvent> &thread_events(int thread) {
-        return thread_events_[static_cast<std::size_t>(thread)];
-    }
-    // Changes whenever bond indices change (formed, restored, broken bonds removed).
-    std::uint64_t layout() const { return layout_; }
     void add_forces(std::size_t i, double &fx, double &fz, double &tq) const {
         // A broken or dead bond's slot holds zeros, which leave the sums as they were.
         incidence_.add_forces(i, fx_.data(), fz_.data(), fx, fz,
@@ -218,6 +173,43 @@ private:
     // nothing to any sum.
     void compact() const;
     void set_theta_ref(const ParticleStore &p);
+    // Bond k at the relative vector b = (bx, bz) = x_j - x_i: its force and torques, and its
+    // break check. A dead bond, or one that breaks at this state (when `breakable`), gives
+    // zeros; one that breaks is marked dead, and its event goes to `events`.
+    template <bool Corotational>
+    BondPull pull(const ParticleStore &p, std::size_t k, double bx, double bz, bool breakable,
+                  double time, std::vector<CrackEvent> &events) {
+        if (dead_[k])
+            return {0.0, 0.0, 0.0, 0.0};
+        const Bond &b = bonds_[k];
+        BondLaw::Result f;
+        BondPull out{0.0, 0.0, 0.0, 0.0};
+        if constexpr (Corotational) {
+            const double wi = p.r[b.i] / (p.r[b.i] + p.r[b.j]);
+            double dsx, dsz;
+            corotated_neutral(b.dx, b.dz, wi, cos_a_[b.i], sin_a_[b.i], cos_a_[b.j], sin_a_[b.j],
+                              dsx, dsz);
+            f = law_.evaluate(bx, bz, dsx, dsz, b.dlen);
+            // The force acts at the point dividing b in the ratio of the radii: torques
+            // w_i (b x F) on I and w_j (b x F) on J, whose sum balances the couple of the
+            // two forces, so the pair's angular momentum is kept.
+            const double moment = bx * f.fz - bz * f.fx;
+            out.ti = wi * moment;
+            out.tj = (1.0 - wi) * moment;
+        } else {
+            f = law_.evaluate(bx, bz, b.dx, b.dz, b.dlen);
+        }
+        out.fx = f.fx;
+        out.fz = f.fz;
+        if (!breakable || f.broken == BreakMode::none)
+            return out;
+        dead_[k] = 1; // no force from the step it breaks on
+        const double blen = std::sqrt(bx * bx + bz * bz);
+        events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
+                          0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, blen / b.dlen - 1.0,
+                          f.broken});
+        return {0.0, 0.0, 0.0, 0.0};
+    }
     template <bool Corotational>
     void bond_forces(const ParticleStore &p, std::size_t begin, std::size_t end, bool breakable,
                      double time, std::vector<CrackEvent> &events);
@@ -226,7 +218,6 @@ private:
     mutable std::vector<std::uint8_t> dead_; // 1: broken, awaiting removal
     mutable std::size_t dead_count_ = 0;
     mutable bool incidence_valid_ = false;
-    mutable std::uint64_t layout_ = 0;
     // Each bond's force this step.
     std::vector<double> fx_, fz_;
     // The breaks of this step found by each thread, in bond order.
