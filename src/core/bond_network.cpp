@@ -88,7 +88,10 @@ void BondNetwork::bond_forces(const ParticleStore &p, std::size_t begin, std::si
 // bond order, so that nothing depends on the number of threads.
 void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
                           std::vector<CrackEvent> &events) {
-    compute_slots(p, time, breakable, events);
+    begin_step(p.size(), 1);
+    angles(p, 0, p.size());
+    forces(p, 0, bonds_.size(), breakable, time, 0);
+    end_step(events);
     for (std::size_t i = 0; i < p.size(); ++i) {
         double fx = p.fx[i], fz = p.fz[i], tq = p.torque[i];
         add_forces(i, fx, fz, tq);
@@ -96,14 +99,6 @@ void BondNetwork::compute(ParticleStore &p, double time, bool breakable,
         p.fz[i] = fz;
         p.torque[i] = tq;
     }
-}
-
-void BondNetwork::compute_slots(const ParticleStore &p, double time, bool breakable,
-                                std::vector<CrackEvent> &events) {
-    begin_step(p.size(), 1);
-    angles(p, 0, p.size());
-    forces(p, 0, slots(), breakable, time, 0);
-    end_step(events);
 }
 
 void BondNetwork::begin_step(std::size_t disks, int threads) {

@@ -118,24 +118,19 @@ public:
     // step it breaks on; it stays in the list, marked, until the list is next read (bonds()), which
     // removes it. With `breakable` false, nothing breaks (stabilising stages).
     void compute(ParticleStore &p, double time, bool breakable, std::vector<CrackEvent> &events);
-    // compute() in two halves: each bond's force into its own slot, and the breaks with
-    // their events; then add_forces, per disk, adds disk i's bond forces (and, corotational,
-    // torques) in bond order. The world calls the two apart, so that one pass over the disks
-    // sums their contacts and bonds.
-    void compute_slots(const ParticleStore &p, double time, bool breakable,
-                       std::vector<CrackEvent> &events);
-    // compute_slots in pieces, for a caller that runs them on its own threads: begin_step
-    // once; then, corotational law only, angles() for every range of disks, and a barrier;
-    // then forces() for every range of bonds, each range by one thread t; then end_step once,
-    // which appends the breaks to `events` in bond order (the threads' ranges in order).
+    // compute() in pieces, for a caller that runs them on its own threads and sums each
+    // disk's bonds with its contacts: begin_step once; then, corotational law only, angles()
+    // for every range of disks, and a barrier; then forces() for every range of bonds, each
+    // range by one thread t; then end_step once, which appends the breaks to `events` in bond
+    // order (the threads' ranges in order); then add_forces, per disk, adds disk i's bond
+    // forces (and, corotational, torques) in bond order.
     void begin_step(std::size_t disks, int threads);
     void angles(const ParticleStore &p, std::size_t begin, std::size_t end);
     void forces(const ParticleStore &p, std::size_t begin, std::size_t end, bool breakable,
                 double time, int thread);
     void end_step(std::vector<CrackEvent> &events);
-    // The bonds in the list now, broken ones awaiting removal included (the ranges of
-    // forces() are within it), and the first of them whose first disk is i or after.
-    std::size_t slots() const { return bonds_.size(); }
+    // The first bond whose first disk is i or after, in the list as it stands (broken bonds
+    // awaiting removal included: the ranges of forces() are within it).
     std::size_t first_bond_of(std::size_t i) const;
     void add_forces(std::size_t i, double &fx, double &fz, double &tq) const {
         // A broken or dead bond's slot holds zeros, which leave the sums as they were.

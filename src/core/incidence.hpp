@@ -34,30 +34,29 @@ public:
         const auto pairs_of = [&](std::size_t r) { return r * count / nt; };
         const auto disks_of = [&](std::size_t r) { return r * n / nt; };
         in_threads(threads, [&] {
-            const auto t = static_cast<std::size_t>(thread_index());
-            const auto team = static_cast<std::size_t>(team_size());
-            for (std::size_t r = t; r < nt; r += team) {
+            each_range(nt, [&](std::size_t r) {
                 auto &c = counts_[r];
                 c.assign(n, 0);
                 for (std::size_t k = pairs_of(r); k < pairs_of(r + 1); ++k) {
                     ++c[first(k)];
                     ++c[second(k)];
                 }
-            }
+            });
 #pragma omp barrier
-            for (std::size_t r = t; r < nt; r += team)
+            each_range(nt, [&](std::size_t r) {
                 for (std::size_t i = disks_of(r); i < disks_of(r + 1); ++i) {
                     std::uint32_t sum = 0;
                     for (std::size_t q = 0; q < nt; ++q)
                         sum += counts_[q][i];
                     start_[i + 1] = sum;
                 }
+            });
 #pragma omp barrier
 #pragma omp single
             for (std::size_t i = 1; i <= n; ++i)
                 start_[i] += start_[i - 1];
             // The place of each range's first entry of disk i, in range order.
-            for (std::size_t r = t; r < nt; r += team)
+            each_range(nt, [&](std::size_t r) {
                 for (std::size_t i = disks_of(r); i < disks_of(r + 1); ++i) {
                     std::uint32_t at = start_[i];
                     for (std::size_t q = 0; q < nt; ++q) {
@@ -66,14 +65,15 @@ public:
                         at += c;
                     }
                 }
+            });
 #pragma omp barrier
-            for (std::size_t r = t; r < nt; r += team) {
+            each_range(nt, [&](std::size_t r) {
                 auto &c = counts_[r];
                 for (std::size_t k = pairs_of(r); k < pairs_of(r + 1); ++k) {
                     entry_[c[first(k)]++] = static_cast<std::uint32_t>(2 * k);
                     entry_[c[second(k)]++] = static_cast<std::uint32_t>(2 * k + 1);
                 }
-            }
+            });
         });
     }
     // The same table on one thread, without the counts per range: disk i's count goes to

@@ -31,6 +31,13 @@ bool NeighbourList::update(const ParticleStore &p) {
     return any;
 }
 
+std::size_t NeighbourList::first_pair_of(std::size_t i) const {
+    return static_cast<std::size_t>(
+        std::lower_bound(pairs_.begin(), pairs_.end(), i,
+                         [](const PairContact &pc, std::size_t disk) { return pc.i < disk; }) -
+        pairs_.begin());
+}
+
 // The search, then the history carried over by a merge of the new list with the old one
 // (both sorted by (i, j)): each part of the search (a range of disks) is merged on its own
 // thread, from the first old pair at or after its own first pair, into its place in the

@@ -41,6 +41,8 @@ public:
         z_ref_ = std::move(z_ref);
         build_incidence();
     }
+    // The first pair whose first disk is i or after (the list is sorted by (i, j)).
+    std::size_t first_pair_of(std::size_t i) const;
     // The pairs of each disk, rebuilt with the list.
     const Incidence &incidence() const { return incidence_; }
 

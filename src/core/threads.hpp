@@ -25,7 +25,7 @@ template <class N> constexpr bool parallel_worth(N items) {
 }
 
 // Runs body() on `threads` threads (one parallel region; body uses thread_index() and
-// team_size(), and may hold barriers and worksharing loops), or once on this thread when
+// team_size() or each_range(), and may hold barriers), or once on this thread when
 // `threads` is 1: an OpenMP region costs about a microsecond here even when its `if` is
 // false, a twentieth of a step of the paper's cliff.
 template <class Body> void in_threads(int threads, Body &&body) {
@@ -56,15 +56,21 @@ inline int thread_index() {
 #endif
 }
 
-// Cuts [0, n) into `ranges` equal ranges and runs body(begin, end, r) for each, range r on
-// thread r (or on fewer threads, each taking ranges t, t + team, ...; on this one when
-// `ranges` is 1).
+// Inside in_threads(ranges, ...): runs body(r) for this thread's ranges r of 0 .. ranges - 1:
+// range r on thread r, or, when the runtime gave fewer threads than asked for, the ranges
+// t, t + team, ... on thread t. The ranges, not the threads, fix what is computed.
+template <class Body> void each_range(std::size_t ranges, Body &&body) {
+    const auto team = static_cast<std::size_t>(team_size());
+    for (auto r = static_cast<std::size_t>(thread_index()); r < ranges; r += team)
+        body(r);
+}
+
+// Cuts [0, n) into `ranges` equal ranges and runs body(begin, end, r) for each on the
+// threads (each_range), or on this thread when `ranges` is 1.
 template <class Body> void in_ranges(int ranges, std::size_t n, Body &&body) {
+    const auto nr = static_cast<std::size_t>(ranges);
     in_threads(ranges, [&] {
-        const auto nr = static_cast<std::size_t>(ranges);
-        const auto team = static_cast<std::size_t>(team_size());
-        for (auto r = static_cast<std::size_t>(thread_index()); r < nr; r += team)
-            body(r * n / nr, (r + 1) * n / nr, r);
+        each_range(nr, [&](std::size_t r) { body(r * n / nr, (r + 1) * n / nr, r); });
     });
 }
 

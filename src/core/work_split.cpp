@@ -32,27 +32,31 @@ void WorkSplit::rebalance() {
         return;
     // Each thread's speed in disks per second this step; a thread with no time or no disks
     // keeps its share (nothing was learnt about it).
-    std::vector<double> speed(t, 0.0);
+    speed_.resize(t);
     double total = 0.0;
     for (std::size_t k = 0; k < t; ++k) {
         const auto size = static_cast<double>(cut_[k + 1] - cut_[k]);
         if (busy_[k] <= 0.0 || size <= 0.0)
             return;
-        speed[k] = size / busy_[k];
-        total += speed[k];
+        speed_[k] = size / busy_[k];
+        total += speed_[k];
     }
     // A quarter of the way each step: one step's times are noisy (an interrupt, a page
     // fault), and the work moves slowly compared with a step. The target is each thread's
     // part of the total speed, but at least an eighth of an equal share, so that a thread's
-    // speed stays measurable; shares and target both sum to one, so the mix does too.
+    // speed stays measurable: the threads under that floor get it, the others share the rest
+    // in proportion to their speeds. Shares and target both sum to one, so the mix does too.
     const double floor = 0.125 / static_cast<double>(t);
-    double floored = 0.0, rest = 0.0;
+    double floored = 0.0, free = 0.0; // the floors given, the speed parts above the floor
     for (std::size_t k = 0; k < t; ++k) {
-        speed[k] /= total;
-        (speed[k] < floor ? floored : rest) += speed[k] < floor ? floor : speed[k];
+        speed_[k] /= total;
+        if (speed_[k] < floor)
+            floored += floor;
+        else
+            free += speed_[k];
     }
     for (std::size_t k = 0; k < t; ++k) {
-        const double target = speed[k] < floor ? floor : speed[k] * (1.0 - floored) / rest;
+        const double target = speed_[k] < floor ? floor : speed_[k] * (1.0 - floored) / free;
         share_[k] += 0.25 * (target - share_[k]);
     }
     cut();

@@ -37,7 +37,7 @@ public:
 private:
     void cut();
     std::size_t n_ = 0;
-    std::vector<double> share_, busy_;
+    std::vector<double> share_, busy_, speed_; // speed_: scratch of rebalance()
     std::vector<std::size_t> cut_{0, 0};
 };
 

@@ -129,14 +129,10 @@ void World::forces_and_update() {
     pair_cut_.resize(tt + 1);
     bond_cut_.resize(tt + 1);
     wall_cut_.resize(tt + 1);
-    const auto &pairs = nlist_.pairs();
     for (std::size_t t = 0; t <= tt; ++t) {
         const std::size_t c = t < tt ? split_pairs_.begin(static_cast<int>(t)) : n;
         const std::size_t d = t < tt ? split_disks_.begin(static_cast<int>(t)) : n;
-        pair_cut_[t] = static_cast<std::size_t>(
-            std::lower_bound(pairs.begin(), pairs.end(), c,
-                             [](const PairContact &pc, std::size_t i) { return pc.i < i; }) -
-            pairs.begin());
+        pair_cut_[t] = nlist_.first_pair_of(c);
         bond_cut_[t] = bonded ? bonds_.first_bond_of(c) : 0;
         wall_cut_[t] = static_cast<std::size_t>(
             std::lower_bound(wall_near_.begin(), wall_near_.end(), d) - wall_near_.begin());
@@ -151,12 +147,9 @@ void World::forces_and_update() {
     // The main thread's times per stage: contacts, bonds, walls, integrate.
     std::array<double, 4> main{};
     in_threads(threads, [&] {
-        // Each thread takes the ranges t, t + team, ...: one each, unless the runtime gave
-        // fewer threads than asked for, when some take more.
-        const int t = thread_index(), team = team_size();
         std::array<double, 4> own{};
-        for (int r = t; r < threads; r += team) {
-            const auto ru = static_cast<std::size_t>(r);
+        each_range(tt, [&](std::size_t ru) {
+            const auto r = static_cast<int>(ru);
             const auto t0 = now();
             contact_slots(pair_cut_[ru], pair_cut_[ru + 1]);
             const auto t1 = now();
@@ -166,21 +159,22 @@ void World::forces_and_update() {
             split_pairs_.record(r, seconds(t0, t2));
             own[0] += seconds(t0, t1);
             own[1] += seconds(t1, t2);
-        }
+        });
         if (corotational) {
 #pragma omp barrier
         }
-        for (int r = t; bonded && r < threads; r += team) {
-            const auto ru = static_cast<std::size_t>(r);
-            const auto t0 = now();
-            bonds_.forces(p, bond_cut_[ru], bond_cut_[ru + 1], breakable, time_, r);
-            const double busy = seconds(t0, now());
-            split_pairs_.record(r, split_pairs_.recorded(r) + busy);
-            own[1] += busy;
-        }
+        if (bonded)
+            each_range(tt, [&](std::size_t ru) {
+                const auto r = static_cast<int>(ru);
+                const auto t0 = now();
+                bonds_.forces(p, bond_cut_[ru], bond_cut_[ru + 1], breakable, time_, r);
+                const double busy = seconds(t0, now());
+                split_pairs_.record(r, split_pairs_.recorded(r) + busy);
+                own[1] += busy;
+            });
 #pragma omp barrier
-        for (int r = t; r < threads; r += team) {
-            const auto ru = static_cast<std::size_t>(r);
+        each_range(tt, [&](std::size_t ru) {
+            const auto r = static_cast<int>(ru);
             const std::size_t begin = split_disks_.begin(r), end = split_disks_.end(r);
             const auto t0 = now();
             if (bonded)
@@ -196,8 +190,8 @@ void World::forces_and_update() {
             own[0] += seconds(t0, t1);
             own[2] += seconds(t1, t2);
             own[3] += seconds(t2, t3);
-        }
-        if (t == 0)
+        });
+        if (thread_index() == 0)
             main = own;
     });
     if (profiling) {

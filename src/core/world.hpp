@@ -65,7 +65,8 @@ struct WorldDef {
 
 // Seconds spent in each stage of step(), summed over the run.
 struct StageProfile {
-    // "wait": the main thread's time at the step's thread barriers, waiting for the others.
+    // "wait": the main thread's time in the force pass that was not its own work (starting
+    // the threads, the barrier, the end of the pass).
     static constexpr std::size_t count = 7;
     static constexpr std::array<const char *, count> names = {
         "schedule", "neighbours", "contacts", "walls", "bonds", "integrate", "wait"};
@@ -186,7 +187,7 @@ private:
     WorldDef def_;
     NeighbourList nlist_;
     // Each pair's force on its first disk and tangential force this step (N; zeros when the
-    // pair does not touch): compute_contact_slots writes them, sum_pair_forces sums them.
+    // pair does not touch): contact_slots writes them, sum_pair_forces sums them.
     std::vector<double> pair_fx_, pair_fz_, pair_ft_;
     // sqrt of each pair's effective mass, for the dashpots; refreshed when the list is
     // rebuilt or a mass changes (0 for two immovable bodies).
