@@ -248,16 +248,17 @@ int main(int argc, char **argv) {
     std::uint64_t steps = 1000, after = 0;
     bool profile = false;
     auto *prep = cli.add_subcommand("prepare", "Build the packing and write the LAMMPS case");
-    prep->add_option("--disks", disks, "Number of disks")->required();
+    prep->add_option("--disks", disks, "Number of disks")->required()->check(CLI::PositiveNumber);
     prep->add_option("--out", out, "Directory to write")->required();
     auto *tim = cli.add_subcommand("time", "Step mdem on a prepared packing and time it");
-    tim->add_option("--disks", disks, "Number of disks")->required();
+    tim->add_option("--disks", disks, "Number of disks")->required()->check(CLI::PositiveNumber);
     tim->add_option("--kind", kind, "bonded (case b) or unbonded (case a)")
         ->check(CLI::IsMember({"bonded", "unbonded"}));
-    tim->add_option("--steps", steps, "Steps to time")->required();
+    tim->add_option("--steps", steps, "Steps to time")->required()->check(CLI::NonNegativeNumber);
     tim->add_flag("--profile", profile, "Add the time per stage");
     tim->add_option("--after", after,
-                    "Untimed steps before the timed ones (the state of a run under way)");
+                    "Untimed steps before the timed ones (the state of a run under way)")
+        ->check(CLI::NonNegativeNumber);
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError &e) {
