@@ -103,14 +103,22 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad) {
     const int threads = parallel_worth(n) ? thread_count() : 1;
     local_.resize(static_cast<std::size_t>(threads));
     candidates_.resize(static_cast<std::size_t>(threads));
-    // Range r of the disks into part r.
+    // Range r of the disks into part r. The thread works on vectors of its own (moved out and
+    // back): the vectors' ends, moved for every disk, would otherwise sit side by side in
+    // local_ and share a cache line between the threads, and two small scratch blocks could
+    // share one too (a line goes from core to core at every write: the search ran no faster
+    // on two threads than on one).
     in_ranges(threads, n, [&](std::size_t begin, std::size_t end, std::size_t r) {
-        std::vector<IndexPair> &mine = local_[r];
+        std::vector<IndexPair> mine = std::move(local_[r]);
+        std::vector<IndexPair> candidates = std::move(candidates_[r]);
         mine.clear();
-        std::vector<IndexPair> &candidates = candidates_[static_cast<std::size_t>(thread_index())];
+        if (candidates.size() < scratch_size)
+            candidates.resize(scratch_size);
         for (std::size_t i = begin; i < end; ++i)
             if (p.active[i])
                 find_for(i, mine, candidates);
+        local_[r] = std::move(mine);
+        candidates_[r] = std::move(candidates);
     });
 }
 

@@ -26,8 +26,11 @@ public:
 
 private:
     std::vector<std::uint32_t> cell_start_, cell_items_, fill_, cell_of_;
-    std::vector<std::vector<IndexPair>> local_;      // per thread
-    std::vector<std::vector<IndexPair>> candidates_; // per thread, scratch
+    // A range's scratch holds at least this many candidates: 8 KB, so that no two ranges'
+    // scratch blocks share a cache line.
+    static constexpr std::size_t scratch_size = 1024;
+    std::vector<std::vector<IndexPair>> local_;      // per range of disks
+    std::vector<std::vector<IndexPair>> candidates_; // per range, scratch
 };
 
 } // namespace mdem
