@@ -15,8 +15,10 @@ namespace mdem {
 
 class WorkSplit {
 public:
-    // Ranges are cut at multiples of this many disks, so that two threads never write to
-    // the same cache line of a disk array (8 doubles).
+    // Ranges are cut at multiples of this many disks (a cache line holds 8 doubles). The disk
+    // arrays are not aligned to lines (a large block from malloc starts 16 bytes into one),
+    // so two neighbouring ranges share one line of each array at their cut; arrays aligned
+    // to lines were measured and gained nothing (one line per array and step).
     static constexpr std::size_t grain = 8;
 
     // Makes the split ready for n disks and `threads` threads: equal ranges the first time,
