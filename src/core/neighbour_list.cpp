@@ -4,26 +4,34 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <stdexcept>
 
 namespace mdem {
 
-bool NeighbourList::update(const ParticleStore &p) {
+bool NeighbourList::update(const ParticleStore &p, const WorkSplit &split) {
+    if (split.end(split.threads() - 1) != p.size())
+        throw std::logic_error("NeighbourList::update: the split is not for these disks");
     if (x_ref_.size() != p.size()) {
         rebuild(p);
         return true;
     }
+    // Each thread tests the disks of its range of the step's split: the disks it has just
+    // moved, whose positions are in its own cache (equal ranges would have each thread read
+    // some of the other's).
     const double limit2 = 0.25 * skin_ * skin_;
-    const auto n = static_cast<std::ptrdiff_t>(p.size());
-    const int ranges = parallel_worth(n) ? thread_count() : 1;
-    moved_.assign(static_cast<std::size_t>(ranges), 0);
-    in_ranges(ranges, p.size(), [&](std::size_t begin, std::size_t end, std::size_t r) {
-        int moved = 0;
-        for (std::size_t k = begin; k < end; ++k) {
-            const double dx = p.x[k] - x_ref_[k];
-            const double dz = p.z[k] - z_ref_[k];
-            moved |= (dx * dx + dz * dz > limit2) ? 1 : 0;
-        }
-        moved_[r] = static_cast<std::uint8_t>(moved);
+    const auto ranges = static_cast<std::size_t>(split.threads());
+    moved_.assign(ranges, 0);
+    in_threads(split.threads(), [&] {
+        each_range(ranges, [&](std::size_t r) {
+            int moved = 0;
+            const auto t = static_cast<int>(r);
+            for (std::size_t k = split.begin(t); k < split.end(t); ++k) {
+                const double dx = p.x[k] - x_ref_[k];
+                const double dz = p.z[k] - z_ref_[k];
+                moved |= (dx * dx + dz * dz > limit2) ? 1 : 0;
+            }
+            moved_[r] = static_cast<std::uint8_t>(moved);
+        });
     });
     const bool any = std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
     if (any)

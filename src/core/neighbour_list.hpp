@@ -7,6 +7,7 @@
 #include "core/incidence.hpp"
 #include "core/pair_search.hpp"
 #include "core/particle_store.hpp"
+#include "core/work_split.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -22,8 +23,9 @@ class NeighbourList {
 public:
     explicit NeighbourList(double skin = 0.025) : skin_(skin) {}
 
-    // Rebuilds if needed; returns true if it did.
-    bool update(const ParticleStore &p);
+    // Rebuilds if needed; returns true if it did. `split` (prepared for p.size()) gives the
+    // ranges of disks whose displacements each thread tests.
+    bool update(const ParticleStore &p, const WorkSplit &split);
     void rebuild(const ParticleStore &p);
 
     std::vector<PairContact> &pairs() { return pairs_; }

@@ -93,7 +93,9 @@ void World::step() {
     }
     {
         StageTimer t(profiling, sec[1]);
-        nlist_.update(particles);
+        const std::size_t n = particles.size();
+        split_disks_.prepare(n, parallel_worth(n) ? thread_count() : 1);
+        nlist_.update(particles, split_disks_);
     }
     forces_and_update();
     ++steps_;
@@ -151,7 +153,10 @@ void World::forces_and_update() {
         each_range(tt, [&](std::size_t ru) {
             const auto r = static_cast<int>(ru);
             const auto t0 = now();
-            contact_slots(pair_cut_[ru], pair_cut_[ru + 1]);
+            if (refresh_masses_)
+                contact_slots<true>(pair_cut_[ru], pair_cut_[ru + 1]);
+            else
+                contact_slots<false>(pair_cut_[ru], pair_cut_[ru + 1]);
             const auto t1 = now();
             if (corotational)
                 bonds_.angles(p, split_pairs_.begin(r), split_pairs_.end(r));
@@ -240,37 +245,27 @@ void World::apply_schedule() {
     }
 }
 
-void World::refresh_pair_masses() {
-    const auto &p = particles;
-    const auto &pairs = nlist_.pairs();
-    pair_sqrt_meff_.resize(pairs.size());
-    const auto np = static_cast<std::ptrdiff_t>(pairs.size());
-    in_ranges(parallel_worth(np) ? thread_count() : 1, pairs.size(),
-              [&](std::size_t begin, std::size_t end, std::size_t) {
-                  for (std::size_t k = begin; k < end; ++k) {
-                      const double inv = p.inv_m[pairs[k].i] + p.inv_m[pairs[k].j];
-                      pair_sqrt_meff_[k] = inv == 0.0 ? 0.0 : std::sqrt(1.0 / inv);
-                  }
-              });
-    sqrt_meff_rebuild_ = nlist_.rebuilds();
-    sqrt_meff_masses_ = p.mass_version;
-}
-
 // Two passes, so that threads never write to the same disk: each pair's force is computed
 // once into the pair's own slot (and its history updated there; zero when the pair does not
 // touch) here; sum_pair_forces then has each disk sum the forces of its pairs in pair order
-// (core/incidence.hpp).
+// (core/incidence.hpp). The pairs' masses are found anew in the contact pass when the list
+// was rebuilt or a mass changed, each thread those of its own pairs.
 void World::prepare_contacts() {
     const auto &pairs = nlist_.pairs();
-    if (sqrt_meff_rebuild_ != nlist_.rebuilds() || sqrt_meff_masses_ != particles.mass_version ||
-        pair_sqrt_meff_.size() != pairs.size())
-        refresh_pair_masses();
+    refresh_masses_ = sqrt_meff_rebuild_ != nlist_.rebuilds() ||
+                      sqrt_meff_masses_ != particles.mass_version ||
+                      pair_sqrt_meff_.size() != pairs.size();
+    if (refresh_masses_) {
+        pair_sqrt_meff_.resize(pairs.size());
+        sqrt_meff_rebuild_ = nlist_.rebuilds();
+        sqrt_meff_masses_ = particles.mass_version;
+    }
     pair_fx_.resize(pairs.size());
     pair_fz_.resize(pairs.size());
     pair_ft_.resize(pairs.size());
 }
 
-void World::contact_slots(std::size_t begin, std::size_t end) {
+template <bool RefreshMasses> void World::contact_slots(std::size_t begin, std::size_t end) {
     const auto &p = particles;
     const ContactLaw &law = def_.contact;
     const double dt = def_.dt;
@@ -279,6 +274,10 @@ void World::contact_slots(std::size_t begin, std::size_t end) {
         PairContact &pc = pairs[k];
         const std::uint32_t i = pc.i, j = pc.j;
         pair_fx_[k] = pair_fz_[k] = pair_ft_[k] = 0.0;
+        if constexpr (RefreshMasses) {
+            const double inv = p.inv_m[i] + p.inv_m[j];
+            pair_sqrt_meff_[k] = inv == 0.0 ? 0.0 : std::sqrt(1.0 / inv);
+        }
         const double sq = pair_sqrt_meff_[k];
         if (sq == 0.0)
             continue; // two immovable bodies (grains, driven or lost disks): nothing to do

@@ -177,7 +177,7 @@ private:
     // disks (WorkSplit), with one barrier between the pair forces and their sums.
     void forces_and_update();
     void prepare_contacts();
-    void contact_slots(std::size_t begin, std::size_t end);
+    template <bool RefreshMasses> void contact_slots(std::size_t begin, std::size_t end);
     template <bool Bonds> void sum_pair_forces(std::size_t begin, std::size_t end);
     void prepare_walls();
     void compute_walls(std::size_t begin, std::size_t end);
@@ -193,7 +193,7 @@ private:
     // rebuilt or a mass changes (0 for two immovable bodies).
     std::vector<double> pair_sqrt_meff_;
     std::uint64_t sqrt_meff_rebuild_ = ~std::uint64_t{0}, sqrt_meff_masses_ = 0;
-    void refresh_pair_masses();
+    bool refresh_masses_ = false; // this step's contact pass finds them anew
     BondNetwork bonds_;
     std::vector<CrackEvent> events_;
     std::array<bool, wall_count> wall_on_{};
