@@ -8,11 +8,12 @@
 
 namespace mdem {
 
-bool NeighbourList::update(const ParticleStore &p, const WorkSplit &split) {
+bool NeighbourList::update(const ParticleStore &p, const WorkSplit &split,
+                           const WorkSplit &search) {
     if (split.end(split.threads() - 1) != p.size())
         throw std::logic_error("NeighbourList::update: the split is not for these disks");
     if (x_ref_.size() != p.size()) {
-        rebuild(p);
+        rebuild(p, &search);
         return true;
     }
     // Each thread tests the disks of its range of the step's split: the disks it has just
@@ -35,7 +36,7 @@ bool NeighbourList::update(const ParticleStore &p, const WorkSplit &split) {
     });
     const bool any = std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
     if (any)
-        rebuild(p);
+        rebuild(p, &search);
     return any;
 }
 
@@ -50,9 +51,9 @@ std::size_t NeighbourList::first_pair_of(std::size_t i) const {
 // (both sorted by (i, j)): each part of the search (a range of disks) is merged on its own
 // thread, from the first old pair at or after its own first pair, into its place in the
 // list.
-void NeighbourList::rebuild(const ParticleStore &p) {
+void NeighbourList::rebuild(const ParticleStore &p, const WorkSplit *split) {
     ++rebuilds_;
-    search_.find(p, 1.0, skin_);
+    search_.find(p, 1.0, skin_, split);
     std::swap(pairs_, scratch_);
     const auto &parts = search_.parts();
     const std::size_t np = parts.size();

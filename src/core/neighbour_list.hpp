@@ -24,9 +24,11 @@ public:
     explicit NeighbourList(double skin = 0.025) : skin_(skin) {}
 
     // Rebuilds if needed; returns true if it did. `split` (prepared for p.size()) gives the
-    // ranges of disks whose displacements each thread tests.
-    bool update(const ParticleStore &p, const WorkSplit &split);
-    void rebuild(const ParticleStore &p);
+    // ranges of disks whose displacements each thread tests, `search` those whose pairs each
+    // thread finds in a rebuild (the threads that will compute them).
+    bool update(const ParticleStore &p, const WorkSplit &split, const WorkSplit &search);
+    // Finds the pairs anew (by the ranges of `split`, when given: core/pair_search.hpp).
+    void rebuild(const ParticleStore &p, const WorkSplit *split = nullptr);
 
     std::vector<PairContact> &pairs() { return pairs_; }
     const std::vector<PairContact> &pairs() const { return pairs_; }

@@ -15,7 +15,7 @@ std::size_t PairSearch::count() const {
     return n;
 }
 
-void PairSearch::find(const ParticleStore &p, double factor, double pad) {
+void PairSearch::find(const ParticleStore &p, double factor, double pad, const WorkSplit *split) {
     for (auto &part : local_)
         part.clear(); // keeping their memory for the next search
     const std::size_t n = p.size();
@@ -100,7 +100,13 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad) {
         }
         into.insert(into.end(), out, out + kept);
     };
-    const int threads = parallel_worth(n) ? thread_count() : 1;
+    // The ranges: the caller's split when it has one for these disks, else equal ranges.
+    const bool by_split = split != nullptr && split->end(split->threads() - 1) == n;
+    const int threads = by_split ? split->threads() : parallel_worth(n) ? thread_count() : 1;
+    const auto nr = static_cast<std::size_t>(threads);
+    const auto first = [&](std::size_t r) {
+        return r == nr ? n : by_split ? split->begin(static_cast<int>(r)) : r * n / nr;
+    };
     local_.resize(static_cast<std::size_t>(threads));
     candidates_.resize(static_cast<std::size_t>(threads));
     // Range r of the disks into part r. The thread works on vectors of its own (moved out and
@@ -108,17 +114,20 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad) {
     // local_ and share a cache line between the threads, and two small scratch blocks could
     // share one too (a line goes from core to core at every write: the search ran no faster
     // on two threads than on one).
-    in_ranges(threads, n, [&](std::size_t begin, std::size_t end, std::size_t r) {
-        std::vector<IndexPair> mine = std::move(local_[r]);
-        std::vector<IndexPair> candidates = std::move(candidates_[r]);
-        mine.clear();
-        if (candidates.size() < scratch_size)
-            candidates.resize(scratch_size);
-        for (std::size_t i = begin; i < end; ++i)
-            if (p.active[i])
-                find_for(i, mine, candidates);
-        local_[r] = std::move(mine);
-        candidates_[r] = std::move(candidates);
+    in_threads(threads, [&] {
+        each_range(nr, [&](std::size_t r) {
+            const std::size_t begin = first(r), end = first(r + 1);
+            std::vector<IndexPair> mine = std::move(local_[r]);
+            std::vector<IndexPair> candidates = std::move(candidates_[r]);
+            mine.clear();
+            if (candidates.size() < scratch_size)
+                candidates.resize(scratch_size);
+            for (std::size_t i = begin; i < end; ++i)
+                if (p.active[i])
+                    find_for(i, mine, candidates);
+            local_[r] = std::move(mine);
+            candidates_[r] = std::move(candidates);
+        });
     });
 }
 

@@ -5,6 +5,7 @@
 #pragma once
 
 #include "core/particle_store.hpp"
+#include "core/work_split.hpp"
 
 #include <cstdint>
 #include <vector>
@@ -17,8 +18,10 @@ struct IndexPair {
 
 class PairSearch {
 public:
-    // Finds the pairs, replacing those found before.
-    void find(const ParticleStore &p, double factor, double pad);
+    // Finds the pairs, replacing those found before: part r from the disks of range r of
+    // `split` (when given and prepared for these disks), on the thread of that range, or of
+    // equal ranges. The list is the same for any ranges.
+    void find(const ParticleStore &p, double factor, double pad, const WorkSplit *split = nullptr);
     // The pairs found, in order, as consecutive runs (one per thread that searched): read in
     // place, never joined into one list.
     const std::vector<std::vector<IndexPair>> &parts() const { return local_; }

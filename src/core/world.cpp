@@ -94,8 +94,10 @@ void World::step() {
     {
         StageTimer t(profiling, sec[1]);
         const std::size_t n = particles.size();
-        split_disks_.prepare(n, parallel_worth(n) ? thread_count() : 1);
-        nlist_.update(particles, split_disks_);
+        const int threads = parallel_worth(n) ? thread_count() : 1;
+        split_pairs_.prepare(n, threads);
+        split_disks_.prepare(n, threads);
+        nlist_.update(particles, split_disks_, split_pairs_);
     }
     forces_and_update();
     ++steps_;

@@ -35,9 +35,10 @@ PairList brute_force(const ParticleStore &p, double factor, double pad) {
     return out;
 }
 
-PairList searched(const ParticleStore &p, double factor, double pad) {
+PairList searched(const ParticleStore &p, double factor, double pad,
+                  const WorkSplit *split = nullptr) {
     PairSearch search;
-    search.find(p, factor, pad);
+    search.find(p, factor, pad, split);
     PairList out;
     for (const auto &part : search.parts())
         for (const IndexPair &f : part)
@@ -88,6 +89,26 @@ TEST(PairSearch, GivesTheSameListOnAnyNumberOfThreads) {
     set_thread_count(0);
     EXPECT_EQ(one, two);
     EXPECT_EQ(one, three);
+}
+
+TEST(PairSearch, GivesTheSameListOverAnySplitOfTheDisks) {
+    // The ranges of a step's split, uneven and moved by measured times, as World passes them.
+    const ParticleStore p = scene(11);
+    const PairList equal = searched(p, 1.0, 0.025);
+    for (const int threads : {1, 2, 3, 5}) {
+        WorkSplit split;
+        split.prepare(p.size(), threads);
+        for (int t = 0; t < threads; ++t)
+            split.record(t, 1.0 + 3.0 * t); // later ranges slower: the first gets more disks
+        for (int k = 0; k < 20; ++k)
+            split.rebalance();
+        if (threads > 1) {
+            ASSERT_GT(split.end(0), p.size() / static_cast<std::size_t>(threads) + 100);
+        }
+        set_thread_count(threads);
+        EXPECT_EQ(searched(p, 1.0, 0.025, &split), equal) << threads << " ranges";
+        set_thread_count(0);
+    }
 }
 
 TEST(PairSearch, DisksAllInOnePlaceAllPair) {
