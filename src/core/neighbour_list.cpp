@@ -10,8 +10,8 @@ namespace mdem {
 
 bool NeighbourList::update(const ParticleStore &p, const WorkSplit &split,
                            const WorkSplit &search) {
-    if (split.end(split.threads() - 1) != p.size())
-        throw std::logic_error("NeighbourList::update: the split is not for these disks");
+    if (!split.covers(p.size()) || !search.covers(p.size()))
+        throw std::logic_error("NeighbourList::update: a split is not for these disks");
     if (x_ref_.size() != p.size()) {
         rebuild(p, &search);
         return true;

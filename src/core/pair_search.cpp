@@ -101,7 +101,7 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
         into.insert(into.end(), out, out + kept);
     };
     // The ranges: the caller's split when it has one for these disks, else equal ranges.
-    const bool by_split = split != nullptr && split->end(split->threads() - 1) == n;
+    const bool by_split = split != nullptr && split->covers(n);
     const int threads = by_split ? split->threads() : parallel_worth(n) ? thread_count() : 1;
     const auto nr = static_cast<std::size_t>(threads);
     const auto first = [&](std::size_t r) {

@@ -25,6 +25,8 @@ public:
     // or when n or the number of threads has changed; the learnt shares otherwise.
     void prepare(std::size_t n, int threads);
     int threads() const { return static_cast<int>(share_.size()); }
+    // Whether the split has been prepared for n disks.
+    bool covers(std::size_t n) const { return !share_.empty() && cut_.back() == n; }
     std::size_t begin(int t) const { return cut_[static_cast<std::size_t>(t)]; }
     std::size_t end(int t) const { return cut_[static_cast<std::size_t>(t) + 1]; }
     // The busy time (s) for range t in this step; only the thread of range t writes it.

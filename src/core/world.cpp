@@ -120,11 +120,10 @@ void World::forces_and_update() {
     const bool bonded = bonds_.formed();
     const bool corotational = bonded && bonds_.law().corotational;
     const bool breakable = bonds_breakable && !hold_schedule;
-    const int threads = parallel_worth(n) ? thread_count() : 1;
+    // The splits were prepared for this step's disks and threads by step().
+    const int threads = split_pairs_.threads();
     const bool timed = threads > 1 || profiling;
     const auto prep = profiling ? clock::now() : clock::time_point{};
-    split_pairs_.prepare(n, threads);
-    split_disks_.prepare(n, threads);
     prepare_contacts();
     prepare_walls();
     if (bonded)
