@@ -252,6 +252,8 @@ void World::apply_schedule() {
 // (core/incidence.hpp). The pairs' masses are found anew in the contact pass when the list
 // was rebuilt or a mass changed, each thread those of its own pairs.
 void World::prepare_contacts() {
+    if (moving_masses_ != particles.mass_version || moving_n_ != particles.size())
+        find_moving();
     const auto &pairs = nlist_.pairs();
     refresh_masses_ = sqrt_meff_rebuild_ != nlist_.rebuilds() ||
                       sqrt_meff_masses_ != particles.mass_version ||
@@ -305,6 +307,30 @@ template <bool RefreshMasses> void World::contact_slots(std::size_t begin, std::
     }
 }
 
+void World::find_moving() {
+    const auto &p = particles;
+    moving_.clear();
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const bool moves = (p.fixed[i] | p.driven[i]) == 0;
+        const bool open = moving_.size() % 2 == 1;
+        if (moves != open)
+            moving_.push_back(i);
+    }
+    if (moving_.size() % 2 == 1)
+        moving_.push_back(p.size());
+    moving_masses_ = p.mass_version;
+    moving_n_ = p.size();
+}
+
+template <class F> void World::each_moving(std::size_t begin, std::size_t end, F &&f) const {
+    // The first run that ends after begin: the first end bound (odd place) above begin.
+    auto k = static_cast<std::size_t>(std::upper_bound(moving_.begin(), moving_.end(), begin) -
+                                      moving_.begin());
+    k &= ~std::size_t{1}; // its start
+    for (; k < moving_.size() && moving_[k] < end; k += 2)
+        f(std::max(moving_[k], begin), std::min(moving_[k + 1], end));
+}
+
 // Each disk's forces from a clean slate: the viscous term, then its contacts in pair order,
 // then (Bonds) its bonds in bond order. A pair that does not touch adds +0.0, which leaves
 // every sum as it was (a sum that starts at +0.0 never becomes -0.0), so the result is that
@@ -313,18 +339,20 @@ template <bool Bonds> void World::sum_pair_forces(std::size_t begin, std::size_t
     auto &p = particles;
     const Incidence &inc = nlist_.incidence();
     const double c = def_.viscosity;
-    for (std::size_t i = begin; i < end; ++i) {
-        const double ri = p.r[i];
-        // The step's forces start here: the viscous term (zero by default), no torque.
-        double fx = c > 0.0 ? -c * p.vx[i] : 0.0, fz = c > 0.0 ? -c * p.vz[i] : 0.0, tq = 0.0;
-        inc.add_forces(i, pair_fx_.data(), pair_fz_.data(), fx, fz,
-                       [&](std::uint32_t k, std::uint32_t) { tq += ri * pair_ft_[k]; });
-        if constexpr (Bonds)
-            bonds_.add_forces(i, fx, fz, tq);
-        p.fx[i] = fx;
-        p.fz[i] = fz;
-        p.torque[i] = tq;
-    }
+    each_moving(begin, end, [&](std::size_t a, std::size_t b) {
+        for (std::size_t i = a; i < b; ++i) {
+            const double ri = p.r[i];
+            // The step's forces start here: the viscous term (zero by default), no torque.
+            double fx = c > 0.0 ? -c * p.vx[i] : 0.0, fz = c > 0.0 ? -c * p.vz[i] : 0.0, tq = 0.0;
+            inc.add_forces(i, pair_fx_.data(), pair_fz_.data(), fx, fz,
+                           [&](std::uint32_t k, std::uint32_t) { tq += ri * pair_ft_[k]; });
+            if constexpr (Bonds)
+                bonds_.add_forces(i, fx, fz, tq);
+            p.fx[i] = fx;
+            p.fz[i] = fz;
+            p.torque[i] = tq;
+        }
+    });
 }
 
 // The disks within reach of a wall until the list is next found: those whose gap to the
@@ -430,21 +458,20 @@ void World::integrate(std::size_t begin, std::size_t end) {
     // The inertial input: the frame of the base, with the body force -m a(t).
     const double gx = def_.gx - (def_.shaking_input == ShakingInput::inertial ? base_a_ : 0.0);
     const double gz = def_.gz;
-    for (std::size_t i = begin; i < end; ++i) {
-        // Selects, not a branch, so that the loop vectorises: fixed and driven disks keep
-        // their state (the schedule moves the driven ones).
-        const bool moves = (p.fixed[i] | p.driven[i]) == 0;
-        const double vx = p.vx[i] + dt * (p.fx[i] * p.inv_m[i] + gx);
-        const double vz = p.vz[i] + dt * (p.fz[i] * p.inv_m[i] + gz);
-        const double w = p.omega[i] + dt * p.torque[i] * p.inv_i[i];
-        const double x = p.x[i] + dt * vx, z = p.z[i] + dt * vz, th = p.theta[i] + dt * w;
-        p.vx[i] = moves ? vx : p.vx[i];
-        p.vz[i] = moves ? vz : p.vz[i];
-        p.omega[i] = moves ? w : p.omega[i];
-        p.x[i] = moves ? x : p.x[i];
-        p.z[i] = moves ? z : p.z[i];
-        p.theta[i] = moves ? th : p.theta[i];
-    }
+    // Fixed and driven disks keep their state (the schedule moves the driven ones).
+    each_moving(begin, end, [&](std::size_t a, std::size_t b) {
+        for (std::size_t i = a; i < b; ++i) {
+            const double vx = p.vx[i] + dt * (p.fx[i] * p.inv_m[i] + gx);
+            const double vz = p.vz[i] + dt * (p.fz[i] * p.inv_m[i] + gz);
+            const double w = p.omega[i] + dt * p.torque[i] * p.inv_i[i];
+            p.vx[i] = vx;
+            p.vz[i] = vz;
+            p.omega[i] = w;
+            p.x[i] += dt * vx;
+            p.z[i] += dt * vz;
+            p.theta[i] += dt * w;
+        }
+    });
 }
 
 // A disk that has gone past the end of the floor and fallen below it never comes back:

@@ -183,6 +183,10 @@ private:
     void compute_walls(std::size_t begin, std::size_t end);
     void integrate(std::size_t begin, std::size_t end);
     void deactivate_fallen();
+    // Calls f(a, b) for each run [a, b) of moving disks (neither fixed nor driven) within
+    // [begin, end), in order.
+    template <class F> void each_moving(std::size_t begin, std::size_t end, F &&f) const;
+    void find_moving();
 
     WorldDef def_;
     NeighbourList nlist_;
@@ -194,6 +198,13 @@ private:
     std::vector<double> pair_sqrt_meff_;
     std::uint64_t sqrt_meff_rebuild_ = ~std::uint64_t{0}, sqrt_meff_masses_ = 0;
     bool refresh_masses_ = false; // this step's contact pass finds them anew
+    // The runs of disks that forces move, as ascending bounds b0, e0, b1, e1, ...: found
+    // again when a disk is added, fixed or driven. Nothing else of the step reads the forces
+    // on the other disks (infinite masses), so the sums and the update skip them: the floor's
+    // grains, stored after the soil, were read by one thread and written by the other.
+    std::vector<std::size_t> moving_;
+    std::uint64_t moving_masses_ = ~std::uint64_t{0};
+    std::size_t moving_n_ = 0;
     BondNetwork bonds_;
     std::vector<CrackEvent> events_;
     std::array<bool, wall_count> wall_on_{};
