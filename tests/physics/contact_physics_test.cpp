@@ -126,6 +126,46 @@ TEST(Floor, RestingDiskSettlesAtOverlapMgOverKn) {
     EXPECT_NEAR(overlap, m * 9.81 / 6.0e6, 1e-9 * overlap);
 }
 
+// Fixed and driven disks anywhere in the storage order (the step skips them in the sums and
+// the update): a disk stored before a fixed one rests on it at the overlap m g / kn, a disk
+// stored after it falls as semi-implicit Euler says, z_n = z_0 - g dt^2 n (n + 1) / 2, and
+// the fixed and driven disks keep their state exactly.
+TEST(Fixed, DisksStoredAroundFixedOnesRestOnThemAndFall) {
+    const double r = 0.1, dt = 1e-4, g = 9.81, rho = 2000.0;
+    WorldDef d = open_space(dt, 0.2, 11.0);
+    d.gz = -g;
+    World w(d);
+    const double m = pi * r * r * rho;
+    w.particles.add(0.0, 2.0 * r - m * g / 6.0e6 + 1e-4, r, rho); // 0: rests on 1
+    w.particles.add(0.0, 0.0, r, rho);                            // 1: fixed
+    w.particles.add(5.0, 50.0, r, rho);                           // 2: falls freely
+    w.particles.add(10.0, 0.0, r, rho);                           // 3: driven
+    w.particles.add(20.0, 50.0, r, rho);                          // 4: falls freely
+    w.particles.fix(1);
+    w.particles.drive(3);
+    w.initialise();
+    const int n = 20000;
+    for (int k = 0; k < n; ++k)
+        w.step();
+    const auto &p = w.particles;
+    const double overlap = 2.0 * r - (p.z[0] - p.z[1]);
+    EXPECT_NEAR(overlap, m * g / 6.0e6, 1e-9 * overlap);
+    const double fall = g * dt * dt * n * (n + 1.0) / 2.0;
+    // Each step rounds v and z once: n roundings of numbers below 20 and 50.
+    for (const std::size_t i : {std::size_t{2}, std::size_t{4}}) {
+        EXPECT_NEAR(p.vz[i], -g * dt * n, n * 20.0 * 1.2e-16);
+        EXPECT_NEAR(p.z[i], 50.0 - fall, n * 50.0 * 1.2e-16);
+    }
+    for (const std::size_t i : {std::size_t{1}, std::size_t{3}}) {
+        EXPECT_EQ(p.x[i], i == 1 ? 0.0 : 10.0);
+        EXPECT_EQ(p.z[i], 0.0);
+        EXPECT_EQ(p.vx[i], 0.0);
+        EXPECT_EQ(p.vz[i], 0.0);
+        EXPECT_EQ(p.omega[i], 0.0);
+        EXPECT_EQ(p.theta[i], 0.0);
+    }
+}
+
 // Settles a disk on the floor, then launches it horizontally at v0.
 World launched_on_floor(double dt, double friction_deg, double v0, double omega0, bool lock) {
     const double r = 0.1;
