@@ -3,6 +3,7 @@
 // a sink.
 #include "io/assembly_csv.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
@@ -71,6 +72,19 @@ private:
 // The disks an assembly taken from a store keeps: the active ones that are not fixed.
 bool keeps(const ParticleStore &p, std::size_t i) {
     return p.fixed[i] == 0 && p.active[i] != 0;
+}
+
+// The storage indices of the disks kept, in the order of their ids (the order of the
+// assembly the world was built from), whatever the storage order.
+std::vector<std::size_t> kept_by_id(const ParticleStore &p) {
+    std::vector<std::size_t> kept;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        if (keeps(p, i))
+            kept.push_back(i);
+    const auto by_id = [&p](std::size_t a, std::size_t b) { return p.id[a] < p.id[b]; };
+    if (!std::is_sorted(kept.begin(), kept.end(), by_id))
+        std::sort(kept.begin(), kept.end(), by_id);
+    return kept;
 }
 
 std::string_view trim(std::string_view s) {
@@ -170,9 +184,8 @@ void write_assembly_csv(ByteSink &out, const Assembly &a) {
 
 void write_assembly_csv(ByteSink &out, const ParticleStore &p) {
     CsvWriter csv(out);
-    for (std::size_t i = 0; i < p.size(); ++i)
-        if (keeps(p, i))
-            csv.add({p.x[i], p.z[i], p.r[i], p.vx[i], p.vz[i], p.omega[i]});
+    for (const std::size_t i : kept_by_id(p))
+        csv.add({p.x[i], p.z[i], p.r[i], p.vx[i], p.vz[i], p.omega[i]});
     csv.finish();
 }
 
@@ -233,9 +246,8 @@ Assembly read_assembly_csv(const std::filesystem::path &path) {
 
 Assembly assembly_from_store(const ParticleStore &p) {
     Assembly a;
-    for (std::size_t i = 0; i < p.size(); ++i)
-        if (keeps(p, i))
-            a.add(p.x[i], p.z[i], p.r[i], p.vx[i], p.vz[i], p.omega[i]);
+    for (const std::size_t i : kept_by_id(p))
+        a.add(p.x[i], p.z[i], p.r[i], p.vx[i], p.vz[i], p.omega[i]);
     return a;
 }
 

@@ -34,7 +34,8 @@ void write_assembly_csv(ByteSink &out, const ParticleStore &p);
 // larger than max_assembly_csv_bytes).
 Assembly read_assembly_csv(const std::filesystem::path &path);
 
-// The disks of p that are active and not fixed, with their current state.
+// The disks of p that are active and not fixed, with their current state, in the order of
+// their ids (the order of the assembly a world was built from, whatever its storage order).
 Assembly assembly_from_store(const ParticleStore &p);
 
 } // namespace mdem

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <random>
 #include <sstream>
 
@@ -282,6 +283,24 @@ void drive_base_layer(const Scenario &s, World &w) {
 
 } // namespace
 
+std::vector<std::size_t> storage_order(const Assembly &a) {
+    double rmax = 0.0;
+    for (const double r : a.r)
+        rmax = std::max(rmax, r);
+    std::vector<std::size_t> order(a.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
+    if (!(rmax > 0.0))
+        return order;
+    const double band = 2.1 * rmax;
+    std::vector<long> band_of(a.size());
+    for (std::size_t i = 0; i < a.size(); ++i)
+        band_of[i] = static_cast<long>(std::floor(a.z[i] / band));
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+        return band_of[i] != band_of[j] ? band_of[i] < band_of[j] : a.x[i] < a.x[j];
+    });
+    return order;
+}
+
 double floor_level(const Scenario &s) {
     return s.box.floor == "rough" ? rough_grain_radius(s) : 0.0;
 }
@@ -350,8 +369,16 @@ BuiltWorld build_world(const Scenario &s, const Assembly &uncut, bool force,
     BuiltWorld out{World(world_def(s)), {}, {}};
     World &w = out.world;
     w.particles.reserve(a.size());
-    for (std::size_t i = 0; i < a.size(); ++i)
-        w.particles.add(a.x[i], a.z[i], a.r[i], s.packing.density, a.vx[i], a.vz[i], a.omega[i]);
+    std::vector<std::size_t> order(a.size());
+    if (a.size() >= spatial_order_from)
+        order = storage_order(a);
+    else
+        std::iota(order.begin(), order.end(), std::size_t{0});
+    for (const std::size_t i : order) {
+        const std::size_t k = w.particles.add(a.x[i], a.z[i], a.r[i], s.packing.density, a.vx[i],
+                                              a.vz[i], a.omega[i]);
+        w.particles.id[k] = static_cast<std::int64_t>(i);
+    }
     if (s.box.floor == "rough")
         add_rough_floor(s, w);
     w.initialise();

@@ -47,9 +47,18 @@ struct BuiltWorld {
 };
 // The cut ([cut]) is applied to the assembly first; a stabilising stage ([stabilise]) is run
 // before returning, after which the clock stands at zero; with base-layer shaking, the disks
-// touching the floor are made to move with the base.
+// touching the floor are made to move with the base. From spatial_order_from disks on, the
+// disks are stored in storage_order(); each keeps its place in the cut assembly as its id.
 BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force = false,
                        const BuildProgress &progress = {});
+
+// The order in which a world stores the disks of `a`, as indices into it: bands of
+// 2.1 r_max in z (counted from z = 0), left to right in each, the order of a deposition.
+// Disks near in space are then near in memory; in a packing stored in random order a step
+// takes two to three times as long. Below spatial_order_from disks a packing fits in the
+// caches whatever its order, and build_world keeps the assembly's order.
+std::vector<std::size_t> storage_order(const Assembly &a);
+inline constexpr std::size_t spatial_order_from = 4096;
 
 // Height of the surface the disks rest on: 0 for the flat floor, the tops of the grains
 // (their radius, centres at z = 0) for the rough one.

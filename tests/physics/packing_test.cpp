@@ -1,10 +1,12 @@
 // Assemblies: the radius distribution, gravity deposition to a height or a count, lattices.
+#include "io/assembly_csv.hpp"
 #include "scenario/builder.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
+#include <numeric>
 
 namespace mdem {
 namespace {
@@ -100,6 +102,53 @@ namespace {
 // The banks: a slope cut through the lower right corner keeps the disks under it. For a
 // packing of uniform density the kept share is the kept area, 1 - H / (2 W tan(alpha)),
 // up to a strip one disk wide along the slope (length H / sin(alpha)).
+// From spatial_order_from disks a world stores them band by band (2.1 r_max), left to
+// right, whatever the order of the assembly; each keeps its place in the assembly as its id,
+// and what is written back comes in the assembly's order. Below that the order is kept.
+TEST(Packing, LargeAssembliesAreStoredInSpatialOrderUnderTheirIds) {
+    for (const std::size_t cols : {std::size_t{40}, std::size_t{80}}) {
+        const std::size_t rows = 60, n = cols * rows; // 2400 and 4800 disks
+        std::vector<std::size_t> shuffled(n);
+        std::iota(shuffled.begin(), shuffled.end(), std::size_t{0});
+        std::uint64_t state = 7;
+        for (std::size_t q = n; q > 1; --q) {
+            state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+            std::swap(shuffled[q - 1], shuffled[(state >> 33) % q]);
+        }
+        Assembly a;
+        for (const std::size_t c : shuffled) {
+            const double r = 0.08 + 0.002 * static_cast<double>(c % 10); // r_max 0.098
+            a.add(0.125 + 0.25 * static_cast<double>(c % cols),
+                  0.125 + 0.25 * static_cast<double>(c / cols), r, 0.0, 0.0,
+                  static_cast<double>(c));
+        }
+        Scenario s;
+        s.packing.width = 0.25 * static_cast<double>(cols);
+        const World w = build_world(s, a).world;
+        const ParticleStore &p = w.particles;
+        ASSERT_EQ(p.size(), n);
+        const double band = 2.1 * 0.098;
+        for (std::size_t k = 0; k < n; ++k) {
+            const auto i = static_cast<std::size_t>(p.id[k]);
+            ASSERT_LT(i, n);
+            EXPECT_EQ(p.x[k], a.x[i]);
+            EXPECT_EQ(p.z[k], a.z[i]);
+            EXPECT_EQ(p.omega[k], a.omega[i]);
+            if (n < spatial_order_from) {
+                EXPECT_EQ(i, k);
+            } else if (k > 0) {
+                const double b0 = std::floor(p.z[k - 1] / band), b1 = std::floor(p.z[k] / band);
+                EXPECT_TRUE(b0 < b1 || (b0 == b1 && p.x[k - 1] <= p.x[k])) << "at " << k;
+            }
+        }
+        const Assembly back = assembly_from_store(p);
+        ASSERT_EQ(back.size(), n);
+        EXPECT_EQ(back.x, a.x);
+        EXPECT_EQ(back.z, a.z);
+        EXPECT_EQ(back.omega, a.omega);
+    }
+}
+
 TEST(Cut, BanksKeepTheShareOfTheCliffUnderTheirSlope) {
     Scenario s;
     s.packing.method = "file";
