@@ -202,12 +202,22 @@ Checkpoint load_checkpoint(const std::filesystem::path &path, const std::string 
     if (!r.at_end())
         r.fail("data after the end");
     const std::size_t n = s.particles.size();
-    for (const auto &pc : s.pairs)
+    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+        const auto &pc = s.pairs[k];
         if (pc.i >= n || pc.j >= n)
             r.fail("a contact names a disk that does not exist");
-    for (const auto &b : s.bonds)
+        if (pc.i >= pc.j)
+            r.fail("a contact's first disk is not below its second");
+        if (k > 0 &&
+            (s.pairs[k - 1].i > pc.i || (s.pairs[k - 1].i == pc.i && s.pairs[k - 1].j >= pc.j)))
+            r.fail("the contacts are not in order of their disks");
+    }
+    for (const auto &b : s.bonds) {
         if (b.i >= n || b.j >= n)
             r.fail("a bond names a disk that does not exist");
+        if (b.i >= b.j)
+            r.fail("a bond's first disk is not below its second");
+    }
     if (!s.bond_theta_ref.empty() && s.bond_theta_ref.size() != n)
         r.fail("bond reference rotations of the wrong length");
     if (s.x_ref.size() != n || s.z_ref.size() != n)

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <random>
+#include <stdexcept>
 #include <utility>
 #include <vector>
 
@@ -52,6 +53,38 @@ TEST(Incidence, ListsEachDisksPairsInOrderForAnyThreadCount) {
             [&](std::size_t k) { return pairs[k].second; });
         EXPECT_TRUE(inc.built_for(n));
         EXPECT_EQ(read_table(inc, n), expected) << threads << " threads";
+    }
+    set_thread_count(0);
+}
+
+// The table is for lists sorted by first disk with first < second (the neighbour list, the
+// bonds): anything else is refused, on one thread and on several.
+TEST(Incidence, RefusesPairsOutOfOrderOrWithTheSecondDiskFirst) {
+    const std::size_t n = 9000;
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> sorted;
+    for (std::uint32_t i = 0; i + 3 < n; ++i)
+        sorted.emplace_back(i, i + 3);
+    for (const std::size_t count : {std::size_t{100}, sorted.size()}) { // one thread, threaded
+        for (int fault = 0; fault < 3; ++fault) {
+            auto pairs = sorted;
+            pairs.resize(count);
+            const std::size_t at = count / 2;
+            if (fault == 0)
+                std::swap(pairs[at].first, pairs[at].second); // second below first
+            else if (fault == 1)
+                std::swap(pairs[at], pairs[at + 1]); // out of order
+            else
+                pairs[at].second = static_cast<std::uint32_t>(n); // no such disk
+            for (int threads : {1, 2}) {
+                set_thread_count(threads);
+                Incidence inc;
+                EXPECT_THROW(inc.build(
+                                 n, pairs.size(), [&](std::size_t k) { return pairs[k].first; },
+                                 [&](std::size_t k) { return pairs[k].second; }),
+                             std::logic_error)
+                    << count << " pairs, fault " << fault << ", " << threads << " threads";
+            }
+        }
     }
     set_thread_count(0);
 }

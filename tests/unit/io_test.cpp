@@ -25,6 +25,7 @@
 
 #include "io/assembly_csv.hpp"
 #include "io/atomic_file.hpp"
+#include "io/checkpoint.hpp"
 #include "io/vtk_writer.hpp"
 
 namespace fs = std::filesystem;
@@ -589,4 +590,53 @@ TEST(Pvd, ListsDataSetsWithEscapedNames) {
                        "file=\"a&amp;b &quot;c&quot;.vtp\"/>"),
               std::string::npos);
     EXPECT_THROW((void)pvd_collection({{std::nan(""), "x.vtp"}}), std::invalid_argument);
+}
+
+// A checkpoint whose contacts or bonds are not as a world keeps them (first disk below the
+// second, contacts in order of their disks) is refused, not handed to the step.
+TEST(Checkpoint, RefusesContactsAndBondsOutOfOrder) {
+    TempDir dir;
+    WorldDef d;
+    d.box.left = d.box.right = d.box.bottom = false;
+    World w(d);
+    for (int k = 0; k < 4; ++k)
+        w.particles.add(0.15 * k, 0.0, 0.1, 2000.0);
+    w.initialise();
+    const WorldStateView v = w.state();
+    ASSERT_EQ(v.pairs.size(), 3U); // (0, 1), (1, 2), (2, 3)
+    const auto refused = [&](std::vector<PairContact> pairs, std::vector<Bond> bonds) {
+        const WorldStateView bad{v.particles,
+                                 pairs,
+                                 v.x_ref,
+                                 v.z_ref,
+                                 v.wall_s,
+                                 v.wall_on,
+                                 v.time,
+                                 v.steps,
+                                 v.lost,
+                                 !bonds.empty(),
+                                 bonds,
+                                 v.bond_theta_ref,
+                                 v.bonds_formed_count,
+                                 v.tension_breaks,
+                                 v.shear_breaks,
+                                 v.bonds_breakable};
+        save_checkpoint(dir / "c.bin", bad, "", "test");
+        try {
+            (void)load_checkpoint(dir / "c.bin", "test");
+        } catch (const CheckpointError &e) {
+            return std::string(e.what());
+        }
+        return std::string();
+    };
+    const std::vector<PairContact> good = v.pairs;
+    EXPECT_EQ(refused(good, {}), "");
+    auto swapped = good;
+    std::swap(swapped[1].i, swapped[1].j);
+    EXPECT_NE(refused(swapped, {}).find("first disk is not below its second"), std::string::npos);
+    auto unordered = good;
+    std::swap(unordered[0], unordered[2]);
+    EXPECT_NE(refused(unordered, {}).find("contacts are not in order"), std::string::npos);
+    EXPECT_NE(refused(good, {Bond{2, 1, 0.1, 0.0, 0.1}}).find("bond's first disk"),
+              std::string::npos);
 }
