@@ -2,6 +2,7 @@
 # builds the same packings for the LAMMPS comparison (compare_lammps.sh). `make bench` runs
 # them through run.sh; build in Release.
 find_package(benchmark REQUIRED)
+find_package(Threads REQUIRED)
 
 # The packings shared by both: the deposited cliff tiled to N disks and relaxed.
 add_library(mdem_bench_packing STATIC packing.cpp)
@@ -16,5 +17,5 @@ target_link_libraries(mdem_step_benchmark PRIVATE mdem_bench_packing benchmark::
 
 add_executable(mdem_bench_case export_lammps.cpp)
 target_link_libraries(mdem_bench_case PRIVATE mdem_bench_packing CLI11::CLI11 nlohmann_json::nlohmann_json
-                      mdem_warnings)
+                      Threads::Threads mdem_warnings)
 target_include_directories(mdem_bench_case PRIVATE ${CMAKE_BINARY_DIR}/generated)

@@ -8,7 +8,11 @@
 //   mdem_bench_case time --disks N --kind bonded|unbonded --steps S [--profile]
 //       steps mdem on the same packing S times from t = 0 (the paper's case b or a: right
 //       wall removed at t = 0) and prints one JSON line: particle-steps per second and what
-//       the window contained (neighbour rebuilds, breaks, contacts and bonds per disk).
+//       the window contained (neighbour rebuilds, breaks, contacts and bonds per disk);
+//   mdem_bench_case roundtrip [--cores A,B]
+//       times a cache line's round trip between two cores (two threads pinned to them hand a
+//       counter to each other) and prints one JSON line: what each line that crosses between
+//       two threads costs, which on a virtual machine moves with where the host puts them.
 //
 // The LAMMPS case, matched to mdem's (docs: pair_style gran/hooke/history, fix wall/gran):
 //   - 2-D: dimension 2, mdem's z is LAMMPS's y, fix enforce2d; z periodic.
@@ -41,6 +45,11 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -49,6 +58,9 @@
 #include <iostream>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
+#include <thread>
+#include <vector>
 
 namespace fs = std::filesystem;
 using namespace mdem;
@@ -236,6 +248,64 @@ int time_steps(std::size_t disks, const std::string &kind_s, std::uint64_t steps
     return 0;
 }
 
+// Pins the calling thread to one core.
+void pin_to(int core) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    CPU_SET(core, &set);
+    if (pthread_setaffinity_np(pthread_self(), sizeof set, &set) != 0)
+        throw std::runtime_error("cannot run a thread on core " + std::to_string(core));
+}
+
+int roundtrip(const std::vector<int> &cores) {
+    constexpr int trips = 200000, rounds = 7;
+    alignas(64) std::atomic<int> turn{0};
+    alignas(64) std::atomic<int> started{0}; // 1: the other thread is pinned, -1: it cannot be
+    std::vector<double> ns;
+    pin_to(cores[0]);
+    for (int round = 0; round < rounds; ++round) {
+        turn = 0;
+        started = 0;
+        std::thread other([&] {
+            try {
+                pin_to(cores[1]);
+            } catch (const std::exception &) {
+                started = -1;
+                return;
+            }
+            started = 1;
+            for (int k = 0; k < trips; ++k) {
+                while (turn.load(std::memory_order_acquire) != 2 * k + 1) {
+                }
+                turn.store(2 * k + 2, std::memory_order_release);
+            }
+        });
+        while (started.load() == 0) {
+        }
+        if (started.load() < 0) {
+            other.join();
+            throw std::runtime_error("cannot run a thread on core " + std::to_string(cores[1]));
+        }
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int k = 0; k < trips; ++k) {
+            turn.store(2 * k + 1, std::memory_order_release);
+            while (turn.load(std::memory_order_acquire) != 2 * k + 2) {
+            }
+        }
+        const auto t1 = std::chrono::steady_clock::now();
+        other.join();
+        ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / trips);
+    }
+    std::sort(ns.begin(), ns.end());
+    nlohmann::ordered_json j;
+    j["cores"] = cores;
+    j["roundtrip_ns"] = ns[rounds / 2];
+    j["min_ns"] = ns.front();
+    j["max_ns"] = ns.back();
+    std::cout << j.dump() << "\n";
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
@@ -259,6 +329,12 @@ int main(int argc, char **argv) {
     tim->add_option("--after", after,
                     "Untimed steps before the timed ones (the state of a run under way)")
         ->check(CLI::NonNegativeNumber);
+    std::vector<int> cores{0, 1};
+    auto *rt = cli.add_subcommand("roundtrip", "Time a cache line's round trip between two cores");
+    rt->add_option("--cores", cores, "The two cores")
+        ->expected(2)
+        ->delimiter(',')
+        ->check(CLI::NonNegativeNumber);
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError &e) {
@@ -267,6 +343,8 @@ int main(int argc, char **argv) {
     try {
         if (prep->parsed())
             return prepare(disks, out);
+        if (rt->parsed())
+            return roundtrip(cores);
         return time_steps(disks, kind, steps, profile, after);
     } catch (const std::exception &e) {
         std::cerr << "mdem_bench_case: error: " << e.what() << "\n";
