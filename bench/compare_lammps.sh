@@ -106,6 +106,12 @@ for c in $cases; do
     echo "== $n disks, $steps steps: preparing the packing and the LAMMPS case"
     "$tool" prepare --disks "$n" --out "$dir" > "$dir.case.json"
     for r in $(seq 1 "$rounds"); do
+        # A cache line's round trip between cores 0 and 1, before the round's runs: the cost of
+        # each line that crosses between two threads, which moves with the host (README.md).
+        if [ "$cores" -gt 1 ]; then
+            python3 -c 'import json,sys; d=json.loads(sys.argv[1]); d["code"]="roundtrip"; d["disks"]=int(sys.argv[2]); print(json.dumps(d))' \
+                "$("$tool" roundtrip)" "$n" >> "$raw"
+        fi
         for kind in bonded unbonded; do
             # The output is kept and read after the run, never piped into a reader that
             # starts beside it: an interpreter starting up on a core takes it from the
@@ -132,6 +138,8 @@ python3 - "$raw" "$results" "$started" "$load_before" "$lmp_version" "$core" "$r
 import json, statistics, sys
 raw, results, started, load, lmp_version, core, rounds, version = sys.argv[1:]
 rows = [json.loads(l) for l in open(raw) if l.strip()]
+trips = [r for r in rows if r["code"] == "roundtrip"]
+rows = [r for r in rows if r["code"] != "roundtrip"]
 cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown")
 groups = {}
 for r in rows:
@@ -171,11 +179,28 @@ for n in sorted({k[0] for k in groups}):
         L.append(f"| {code} | {label} | {n:,} | {steps} | {procs} | {v/1e6:.2f} M | {1e9/v:.1f} | "
                  f"{best[key]/1e6:.2f} M | {100*cpu:.0f} % | {ratio} | {builds:.0f} | {ke:.0f} |")
 L.append("")
+if trips:
+    L.append("Two threads round by round: a cache line's round trip between cores 0 and 1 (`mdem_bench_case")
+    L.append("roundtrip`) before the round, and the two-thread rate over the one-thread rate of that round:")
+    L.append("")
+    L.append("| disks | round | round trip (ns) | bonded 2 threads / 1 | unbonded 2 threads / 1 |")
+    L.append("|---:|---:|---:|---:|---:|")
+    for n in sorted({t["disks"] for t in trips}):
+        rt = [t for t in trips if t["disks"] == n]
+        def per_round(kind, procs):
+            return [x["particle_steps_per_second"] for x in rows
+                    if x["code"] == "mdem" and x["disks"] == n and x["kind"] == kind and x["processes"] == procs]
+        b1, b2, u1, u2 = per_round("bonded", 1), per_round("bonded", 2), per_round("unbonded", 1), per_round("unbonded", 2)
+        for i, t in enumerate(rt):
+            rb = f"{b2[i] / b1[i]:.2f}x" if i < min(len(b1), len(b2)) else "-"
+            ru = f"{u2[i] / u1[i]:.2f}x" if i < min(len(u1), len(u2)) else "-"
+            L.append(f"| {n:,} | {i + 1} | {t['roundtrip_ns']:.0f} | {rb} | {ru} |")
+    L.append("")
 L.append("The bonded mdem step is compared with unbonded LAMMPS granular (the closest LAMMPS runs here).")
 L.append("Raw runs: lammps.json; the LAMMPS input of the 2e4 case: lammps_in_20000.lammps.")
 text = "\n".join(L) + "\n"
 open(f"{results}/lammps.md", "w").write(text)
-json.dump(rows, open(f"{results}/lammps.json", "w"), indent=1)
+json.dump(rows + trips, open(f"{results}/lammps.json", "w"), indent=1)
 print(text)
 PY
 echo "compare_lammps.sh: wrote $results/lammps.md"

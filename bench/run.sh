@@ -22,9 +22,10 @@ root="$(dirname "$here")"
 build="${1:-$root/build/release}"
 case "$build" in /*) ;; *) build="$root/$build" ;; esac
 bench="$build/bench/mdem_step_benchmark"
+tool="$build/bench/mdem_bench_case"
 mdem="$build/app/mdem"
 results="${MDEM_BENCH_RESULTS:-$here/results}"
-for exe in "$bench" "$mdem"; do
+for exe in "$bench" "$tool" "$mdem"; do
     if [ ! -x "$exe" ]; then
         echo "run.sh: $exe not found: build first (make build, or cmake --build $build)" >&2
         exit 1
@@ -48,11 +49,17 @@ common=(--benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true
 echo "== one thread, pinned to core $core"
 taskset -c "$core" "$bench" --benchmark_filter="/disks:($sizes)/nthreads:1/" "${common[@]}" \
     --benchmark_out="$results/step_1thread.json"
-rm -f "$results/step_allcores.json"
+rm -f "$results/step_allcores.json" "$results/step_roundtrip.json"
 if [ "$cores" -gt 1 ]; then
     echo "== all $cores cores"
+    # A cache line's round trip between cores 0 and 1 before and after: what each line that
+    # crosses between two threads costs, which on a virtual machine moves with where the
+    # host puts its cores (bench/README.md).
+    before=$("$tool" roundtrip)
     "$bench" --benchmark_filter="/disks:($sizes)/nthreads:$cores/" "${common[@]}" \
         --benchmark_out="$results/step_allcores.json"
+    after=$("$tool" roundtrip)
+    printf '{"before": %s, "after": %s}\n' "$before" "$after" > "$results/step_roundtrip.json"
 fi
 
 # What two busy cores can give on this machine: the one-thread 1e5 unbonded step on `core`,
@@ -167,6 +174,14 @@ if os.path.exists(pair_path):
         o = median_rate(pair["other_alone"])
         L.append(f"- the other core alone: {o / 1e6:.2f} M/s ({100 * o / a:.0f} % of core {core}); two threads, "
                  f"each slowed as above, can reach at most about {(1 + o / a) * s_ / a:.2f}x one thread on core {core}")
+rt_path = os.path.join(results, "step_roundtrip.json")
+if os.path.exists(rt_path):
+    with open(rt_path) as f:
+        rt = json.load(f)
+    L.append(f"- a cache line's round trip between cores 0 and 1 (`mdem_bench_case roundtrip`): "
+             f"{rt['before']['roundtrip_ns']:.0f} ns before the all-core runs, {rt['after']['roundtrip_ns']:.0f} ns after;")
+    L.append("  two threads scale to 1.8x and more at 2e4 when it is near 100 ns, and to 1.6-1.7x near 400 ns")
+    L.append("  (bench/README.md, \"Where two threads lose at 2e4\")")
 L.append("")
 L.append("| disks | step | threads | particle-steps/s (median) | ns/particle-step | cv | CPU/wall | bytes/disk | contacts/disk | bonds/disk | rebuilds/1000 steps | breaks/step |")
 L.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
