@@ -1,6 +1,7 @@
 #include "core/neighbour_list.hpp"
 
 #include "core/threads.hpp"
+#include "core/vectors.hpp"
 
 #include <algorithm>
 #include <cstddef>
@@ -60,7 +61,7 @@ void NeighbourList::rebuild(const ParticleStore &p, const WorkSplit *split) {
     part_start_.assign(np + 1, 0);
     for (std::size_t r = 0; r < np; ++r)
         part_start_[r + 1] = part_start_[r] + parts[r].size();
-    pairs_.resize(part_start_[np]);
+    resize_with_room(pairs_, part_start_[np]);
     const std::size_t n = p.size();
     x_ref_.resize(n);
     z_ref_.resize(n);
@@ -92,6 +93,9 @@ void NeighbourList::rebuild(const ParticleStore &p, const WorkSplit *split) {
                           pc.s = scratch_[k].s;
                   }
               });
+    // The old list is spent: its buffer, the next rebuild's output, is made as long as this
+    // list now (at the first rebuild, in initialise, rather than in a step).
+    resize_with_room(scratch_, pairs_.size());
     build_incidence();
 }
 

@@ -1,6 +1,7 @@
 #include "core/world.hpp"
 
 #include "core/threads.hpp"
+#include "core/vectors.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -70,6 +71,10 @@ void World::initialise() {
     for (auto &s : wall_s_)
         s.assign(particles.size(), 0.0);
     nlist_.rebuild(particles);
+    // The pairs' force slots at their length before the first step (prepare_contacts keeps
+    // them at the list's length).
+    for (auto *slots : {&pair_fx_, &pair_fz_, &pair_ft_})
+        resize_with_room(*slots, nlist_.pairs().size());
     if (def_.bonds && def_.bond_form_at <= 0.0 && !bonds_.formed())
         bonds_.form(particles, def_.bond_law);
     initialised_ = true;
@@ -259,13 +264,13 @@ void World::prepare_contacts() {
                       sqrt_meff_masses_ != particles.mass_version ||
                       pair_sqrt_meff_.size() != pairs.size();
     if (refresh_masses_) {
-        pair_sqrt_meff_.resize(pairs.size());
+        resize_with_room(pair_sqrt_meff_, pairs.size());
         sqrt_meff_rebuild_ = nlist_.rebuilds();
         sqrt_meff_masses_ = particles.mass_version;
     }
-    pair_fx_.resize(pairs.size());
-    pair_fz_.resize(pairs.size());
-    pair_ft_.resize(pairs.size());
+    resize_with_room(pair_fx_, pairs.size());
+    resize_with_room(pair_fz_, pairs.size());
+    resize_with_room(pair_ft_, pairs.size());
 }
 
 template <bool RefreshMasses> void World::contact_slots(std::size_t begin, std::size_t end) {
