@@ -343,8 +343,13 @@ int main(int argc, char **argv) {
     try {
         if (prep->parsed())
             return prepare(disks, out);
-        if (rt->parsed())
+        if (rt->parsed()) {
+            if (cores[0] == cores[1]) {
+                std::cerr << "mdem_bench_case: error: --cores: give two different cores\n";
+                return 2;
+            }
             return roundtrip(cores);
+        }
         return time_steps(disks, kind, steps, profile, after);
     } catch (const std::exception &e) {
         std::cerr << "mdem_bench_case: error: " << e.what() << "\n";

@@ -129,7 +129,8 @@ private:
 
     std::vector<std::uint8_t> ok_; // per range of pairs: its pairs were in order
 
-    [[noreturn]] static void fail() {
+    [[noreturn]] void fail() {
+        second_start_.clear(); // not built
         throw std::logic_error("Incidence::build: the pairs are not (first < second < n) in "
                                "order of first disks");
     }

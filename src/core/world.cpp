@@ -544,6 +544,7 @@ void World::restore(WorldState st) {
             "(was it written with bonds.frame = \"fixed\"?)");
     sqrt_meff_rebuild_ = ~std::uint64_t{0}; // the pairs' masses are computed anew
     wall_near_rebuild_ = ~std::uint64_t{0}; // and the disks near the walls found again
+    moving_masses_ = ~std::uint64_t{0};     // and the runs of moving disks
     wall_s_clear_ = {};
     particles = std::move(st.particles);
     nlist_.restore(std::move(st.pairs), std::move(st.x_ref), std::move(st.z_ref));

@@ -83,6 +83,7 @@ TEST(Incidence, RefusesPairsOutOfOrderOrWithTheSecondDiskFirst) {
                                  [&](std::size_t k) { return pairs[k].second; }),
                              std::logic_error)
                     << count << " pairs, fault " << fault << ", " << threads << " threads";
+                EXPECT_FALSE(inc.built_for(n)); // nothing half-built is taken for a table
             }
         }
     }

@@ -640,3 +640,33 @@ TEST(Checkpoint, RefusesContactsAndBondsOutOfOrder) {
     EXPECT_NE(refused(good, {Bond{2, 1, 0.1, 0.0, 0.1}}).find("bond's first disk"),
               std::string::npos);
 }
+
+// A state restored into a world that has already stepped another: the disks it fixes stay
+// fixed (the world finds its moving disks anew rather than keeping the old ones).
+TEST(Checkpoint, RestoredFixedDisksStayFixedInAWorldThatSteppedAnotherState) {
+    TempDir dir;
+    WorldDef d;
+    d.box.left = d.box.right = d.box.bottom = false;
+    const auto world = [&] {
+        World w(d);
+        for (int k = 0; k < 3; ++k)
+            w.particles.add(1.0 * k, 5.0, 0.1, 2000.0);
+        return w;
+    };
+    World a = world();
+    a.initialise();
+    save_checkpoint(dir / "a.bin", a.state(), "", "test");
+    a.particles.fix(1);
+    save_checkpoint(dir / "b.bin", a.state(), "", "test");
+    World w = world();
+    w.initialise();
+    w.restore(load_checkpoint(dir / "a.bin", "test").world);
+    w.step();
+    EXPECT_LT(w.particles.vz[1], 0.0); // free: falls
+    w.restore(load_checkpoint(dir / "b.bin", "test").world);
+    for (int k = 0; k < 10; ++k)
+        w.step();
+    EXPECT_EQ(w.particles.vz[1], 0.0);
+    EXPECT_EQ(w.particles.z[1], 5.0);
+    EXPECT_LT(w.particles.vz[0], 0.0);
+}
