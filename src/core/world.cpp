@@ -71,10 +71,7 @@ void World::initialise() {
     for (auto &s : wall_s_)
         s.assign(particles.size(), 0.0);
     nlist_.rebuild(particles);
-    // The pairs' force slots at their length before the first step (prepare_contacts keeps
-    // them at the list's length).
-    for (auto *slots : {&pair_fx_, &pair_fz_, &pair_ft_})
-        resize_with_room(*slots, nlist_.pairs().size());
+    size_pair_slots(); // before the first step, not in it
     if (def_.bonds && def_.bond_form_at <= 0.0 && !bonds_.formed())
         bonds_.form(particles, def_.bond_law);
     initialised_ = true;
@@ -129,6 +126,8 @@ void World::forces_and_update() {
     const int threads = split_pairs_.threads();
     const bool timed = threads > 1 || profiling;
     const auto prep = profiling ? clock::now() : clock::time_point{};
+    if (moving_masses_ != p.mass_version || moving_n_ != n)
+        find_moving();
     prepare_contacts();
     prepare_walls();
     if (bonded)
@@ -256,9 +255,12 @@ void World::apply_schedule() {
 // touch) here; sum_pair_forces then has each disk sum the forces of its pairs in pair order
 // (core/incidence.hpp). The pairs' masses are found anew in the contact pass when the list
 // was rebuilt or a mass changed, each thread those of its own pairs.
+void World::size_pair_slots() {
+    for (auto *slots : {&pair_fx_, &pair_fz_, &pair_ft_})
+        resize_with_room(*slots, nlist_.pairs().size());
+}
+
 void World::prepare_contacts() {
-    if (moving_masses_ != particles.mass_version || moving_n_ != particles.size())
-        find_moving();
     const auto &pairs = nlist_.pairs();
     refresh_masses_ = sqrt_meff_rebuild_ != nlist_.rebuilds() ||
                       sqrt_meff_masses_ != particles.mass_version ||
@@ -268,9 +270,7 @@ void World::prepare_contacts() {
         sqrt_meff_rebuild_ = nlist_.rebuilds();
         sqrt_meff_masses_ = particles.mass_version;
     }
-    resize_with_room(pair_fx_, pairs.size());
-    resize_with_room(pair_fz_, pairs.size());
-    resize_with_room(pair_ft_, pairs.size());
+    size_pair_slots();
 }
 
 template <bool RefreshMasses> void World::contact_slots(std::size_t begin, std::size_t end) {

@@ -177,6 +177,7 @@ private:
     // disks (WorkSplit), with one barrier between the pair forces and their sums.
     void forces_and_update();
     void prepare_contacts();
+    void size_pair_slots(); // the pairs' force slots at the list's length
     template <bool RefreshMasses> void contact_slots(std::size_t begin, std::size_t end);
     template <bool Bonds> void sum_pair_forces(std::size_t begin, std::size_t end);
     void prepare_walls();

@@ -289,7 +289,7 @@ std::vector<std::size_t> storage_order(const Assembly &a) {
         rmax = std::max(rmax, r);
     std::vector<std::size_t> order(a.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
-    if (!(rmax > 0.0))
+    if (a.size() < spatial_order_from || !(rmax > 0.0))
         return order;
     const double band = 2.1 * rmax;
     std::vector<long> band_of(a.size());
@@ -369,12 +369,7 @@ BuiltWorld build_world(const Scenario &s, const Assembly &uncut, bool force,
     BuiltWorld out{World(world_def(s)), {}, {}};
     World &w = out.world;
     w.particles.reserve(a.size());
-    std::vector<std::size_t> order(a.size());
-    if (a.size() >= spatial_order_from)
-        order = storage_order(a);
-    else
-        std::iota(order.begin(), order.end(), std::size_t{0});
-    for (const std::size_t i : order) {
+    for (const std::size_t i : storage_order(a)) {
         const std::size_t k = w.particles.add(a.x[i], a.z[i], a.r[i], s.packing.density, a.vx[i],
                                               a.vz[i], a.omega[i]);
         w.particles.id[k] = static_cast<std::int64_t>(i);

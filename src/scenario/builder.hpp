@@ -47,16 +47,16 @@ struct BuiltWorld {
 };
 // The cut ([cut]) is applied to the assembly first; a stabilising stage ([stabilise]) is run
 // before returning, after which the clock stands at zero; with base-layer shaking, the disks
-// touching the floor are made to move with the base. From spatial_order_from disks on, the
-// disks are stored in storage_order(); each keeps its place in the cut assembly as its id.
+// touching the floor are made to move with the base. The disks are stored in
+// storage_order(); each keeps its place in the cut assembly as its id.
 BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force = false,
                        const BuildProgress &progress = {});
 
-// The order in which a world stores the disks of `a`, as indices into it: bands of
-// 2.1 r_max in z (counted from z = 0), left to right in each, the order of a deposition.
-// Disks near in space are then near in memory; in a packing stored in random order a step
-// takes two to three times as long. Below spatial_order_from disks a packing fits in the
-// caches whatever its order, and build_world keeps the assembly's order.
+// The order in which a world stores the disks of `a`, as indices into it: from
+// spatial_order_from disks, bands of 2.1 r_max in z (counted from z = 0), left to right in
+// each, the order of a deposition. Disks near in space are then near in memory; in a packing
+// stored in random order a step takes two to three times as long. Below that a packing fits
+// in the caches whatever its order, and the assembly's order is kept.
 std::vector<std::size_t> storage_order(const Assembly &a);
 inline constexpr std::size_t spatial_order_from = 4096;
 
