@@ -60,7 +60,7 @@ void BondNetwork::rereference(const ParticleStore &p) {
 
 void BondNetwork::set_theta_ref(const ParticleStore &p) {
     if (law_.corotational)
-        theta_ref_ = p.theta;
+        theta_ref_.assign(p.theta.begin(), p.theta.end());
     else
         theta_ref_.clear();
 }

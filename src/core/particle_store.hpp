@@ -4,19 +4,21 @@
 // (infinite inertia). The store knows nothing of contacts, files or scenarios.
 #pragma once
 
+#include "core/vectors.hpp"
 #include <cstddef>
 #include <cstdint>
+
 #include <vector>
 
 namespace mdem {
 
 struct ParticleStore {
     // Hot state, SI units: m, m/s, rad, rad/s, N, N m.
-    std::vector<double> x, z, vx, vz, theta, omega;
-    std::vector<double> fx, fz, torque;
-    std::vector<double> r, m, inv_m, inv_i;
+    Array<double> x, z, vx, vz, theta, omega;
+    Array<double> fx, fz, torque;
+    Array<double> r, m, inv_m, inv_i;
     // Cold state.
-    std::vector<double> x0, z0;       // position when the run started, for displacement
+    Array<double> x0, z0;             // position when the run started, for displacement
     std::vector<std::int64_t> id;     // stable global id, independent of the storage index
     std::vector<std::uint8_t> fixed;  // 1: immobile (rough-floor grain)
     std::vector<std::uint8_t> active; // 0: fell off the end of the floor, no longer simulated

@@ -73,7 +73,7 @@ ParticleStore get_particles(ByteReader &r) {
     ParticleStore p;
     for (auto *v : {&p.x, &p.z, &p.vx, &p.vz, &p.theta, &p.omega, &p.fx, &p.fz, &p.torque, &p.r,
                     &p.m, &p.inv_m, &p.inv_i, &p.x0, &p.z0})
-        *v = r.get_vector<double>();
+        *v = r.get_vector<double, Staggered<double>>();
     p.id = r.get_vector<std::int64_t>();
     p.fixed = r.get_vector<std::uint8_t>();
     p.active = r.get_vector<std::uint8_t>();

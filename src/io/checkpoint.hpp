@@ -48,7 +48,7 @@ public:
         static_assert(std::is_trivially_copyable_v<T>);
         out_.write(std::string_view(reinterpret_cast<const char *>(&v), sizeof v));
     }
-    template <class T> void put_vector(const std::vector<T> &v) {
+    template <class T, class A> void put_vector(const std::vector<T, A> &v) {
         static_assert(std::is_trivially_copyable_v<T>);
         put<std::uint64_t>(v.size());
         out_.write(
@@ -78,12 +78,12 @@ public:
         get_bytes(&v, sizeof v);
         return v;
     }
-    template <class T> std::vector<T> get_vector() {
+    template <class T, class A = std::allocator<T>> std::vector<T, A> get_vector() {
         static_assert(std::is_trivially_copyable_v<T>);
         const auto n = get<std::uint64_t>();
         if (n > left() / std::max<std::size_t>(sizeof(T), 1))
             fail("a list longer than the data");
-        std::vector<T> v(static_cast<std::size_t>(n));
+        std::vector<T, A> v(static_cast<std::size_t>(n));
         get_bytes(v.data(), v.size() * sizeof(T));
         return v;
     }
