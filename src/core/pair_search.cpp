@@ -19,43 +19,19 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
     for (auto &part : local_)
         part.clear(); // keeping their memory for the next search
     const std::size_t n = p.size();
-    double xmin = 1e300, xmax = -1e300, zmin = 1e300, zmax = -1e300, rmax = 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!p.active[i])
-            continue;
-        xmin = std::min(xmin, p.x[i]);
-        xmax = std::max(xmax, p.x[i]);
-        zmin = std::min(zmin, p.z[i]);
-        zmax = std::max(zmax, p.z[i]);
-        rmax = std::max(rmax, p.r[i]);
-    }
-    if (rmax == 0.0)
-        return;
-    double h = 2.0 * rmax * factor + pad;
-    // Keep the grid no larger than a few cells per disk, whatever the spread of the disks.
-    const double max_cells = 4.0 * static_cast<double>(n) + 16.0;
-    while (((xmax - xmin) / h + 1.0) * ((zmax - zmin) / h + 1.0) > max_cells)
-        h *= 1.5;
-    const auto nx = static_cast<std::size_t>((xmax - xmin) / h) + 1;
-    const auto nz = static_cast<std::size_t>((zmax - zmin) / h) + 1;
-    const std::size_t cells = nx * nz;
-    cell_of_.assign(n, 0);
-    cell_start_.assign(cells + 1, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!p.active[i])
-            continue;
-        const auto cx = std::min(static_cast<std::size_t>((p.x[i] - xmin) / h), nx - 1);
-        const auto cz = std::min(static_cast<std::size_t>((p.z[i] - zmin) / h), nz - 1);
-        cell_of_[i] = static_cast<std::uint32_t>(cz * nx + cx);
-        ++cell_start_[cell_of_[i] + 1];
-    }
-    for (std::size_t c = 0; c < cells; ++c)
-        cell_start_[c + 1] += cell_start_[c];
-    cell_items_.assign(cell_start_[cells], 0);
-    fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i)
-        if (p.active[i])
-            cell_items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+    // The ranges: the caller's split when it has one for these disks, else equal ranges.
+    const bool by_split = split != nullptr && split->covers(n);
+    const int threads = by_split ? split->threads() : parallel_worth(n) ? thread_count() : 1;
+    const auto nr = static_cast<std::size_t>(threads);
+    const auto first = [&](std::size_t r) {
+        return r == nr ? n : by_split ? split->begin(static_cast<int>(r)) : r * n / nr;
+    };
+    local_.resize(nr);
+    candidates_.resize(nr);
+    bounds_.resize(nr);
+    double h = 0.0, xmin = 0.0, zmin = 0.0;
+    std::size_t nx = 0, nz = 0;
+    constexpr auto none = ~std::uint32_t{0}; // the cell of an inactive disk
     // Each thread takes a contiguous range of disks and lists their pairs (i, j > i) sorted
     // by j; the ranges are read in order, so the list is the same for any thread count.
     // The cells of one row of the 3 x 3 block around a disk are consecutive, so their disks
@@ -100,21 +76,82 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
         }
         into.insert(into.end(), out, out + kept);
     };
-    // The ranges: the caller's split when it has one for these disks, else equal ranges.
-    const bool by_split = split != nullptr && split->covers(n);
-    const int threads = by_split ? split->threads() : parallel_worth(n) ? thread_count() : 1;
-    const auto nr = static_cast<std::size_t>(threads);
-    const auto first = [&](std::size_t r) {
-        return r == nr ? n : by_split ? split->begin(static_cast<int>(r)) : r * n / nr;
-    };
-    local_.resize(static_cast<std::size_t>(threads));
-    candidates_.resize(static_cast<std::size_t>(threads));
     // Range r of the disks into part r. The thread works on vectors of its own (moved out and
     // back): the vectors' ends, moved for every disk, would otherwise sit side by side in
     // local_ and share a cache line between the threads, and two small scratch blocks could
     // share one too (a line goes from core to core at every write: the search ran no faster
     // on two threads than on one).
+    // The disks are binned on the threads, each range by its own thread (whose cache holds
+    // them): their bounds, then each disk's cell; only the count of the cells' disks is
+    // serial, and it reads the cells alone.
     in_threads(threads, [&] {
+        each_range(nr, [&](std::size_t r) {
+            Bounds b;
+            for (std::size_t i = first(r); i < first(r + 1); ++i) {
+                if (!p.active[i])
+                    continue;
+                b.xmin = std::min(b.xmin, p.x[i]);
+                b.xmax = std::max(b.xmax, p.x[i]);
+                b.zmin = std::min(b.zmin, p.z[i]);
+                b.zmax = std::max(b.zmax, p.z[i]);
+                b.rmax = std::max(b.rmax, p.r[i]);
+            }
+            bounds_[r] = b;
+        });
+#pragma omp barrier
+#pragma omp single
+        {
+            Bounds all;
+            for (const Bounds &b : bounds_) {
+                all.xmin = std::min(all.xmin, b.xmin);
+                all.xmax = std::max(all.xmax, b.xmax);
+                all.zmin = std::min(all.zmin, b.zmin);
+                all.zmax = std::max(all.zmax, b.zmax);
+                all.rmax = std::max(all.rmax, b.rmax);
+            }
+            if (all.rmax > 0.0) {
+                h = 2.0 * all.rmax * factor + pad;
+                // Keep the grid no larger than a few cells per disk, whatever their spread.
+                const double max_cells = 4.0 * static_cast<double>(n) + 16.0;
+                while (((all.xmax - all.xmin) / h + 1.0) * ((all.zmax - all.zmin) / h + 1.0) >
+                       max_cells)
+                    h *= 1.5;
+                xmin = all.xmin;
+                zmin = all.zmin;
+                nx = static_cast<std::size_t>((all.xmax - all.xmin) / h) + 1;
+                nz = static_cast<std::size_t>((all.zmax - all.zmin) / h) + 1;
+                cell_of_.resize(n);
+            }
+        }
+        if (h == 0.0)
+            return; // no active disk: no pairs (every thread, after the same barrier)
+        each_range(nr, [&](std::size_t r) {
+            for (std::size_t i = first(r); i < first(r + 1); ++i) {
+                if (!p.active[i]) {
+                    cell_of_[i] = none;
+                    continue;
+                }
+                const auto cx = std::min(static_cast<std::size_t>((p.x[i] - xmin) / h), nx - 1);
+                const auto cz = std::min(static_cast<std::size_t>((p.z[i] - zmin) / h), nz - 1);
+                cell_of_[i] = static_cast<std::uint32_t>(cz * nx + cx);
+            }
+        });
+#pragma omp barrier
+#pragma omp single
+        {
+            const std::size_t cells = nx * nz;
+            cell_start_.assign(cells + 1, 0);
+            for (const std::uint32_t c : cell_of_)
+                if (c != none)
+                    ++cell_start_[c + 1];
+            for (std::size_t c = 0; c < cells; ++c)
+                cell_start_[c + 1] += cell_start_[c];
+            cell_items_.resize(cell_start_[cells]);
+            fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+            for (std::size_t i = 0; i < n; ++i)
+                if (cell_of_[i] != none)
+                    cell_items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
+        }
         each_range(nr, [&](std::size_t r) {
             const std::size_t begin = first(r), end = first(r + 1);
             std::vector<IndexPair> mine = std::move(local_[r]);

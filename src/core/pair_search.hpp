@@ -29,6 +29,11 @@ public:
 
 private:
     std::vector<std::uint32_t> cell_start_, cell_items_, fill_, cell_of_;
+    // Per range of disks: the bounds of its active disks (a line each: written by its thread).
+    struct alignas(64) Bounds {
+        double xmin = 1e300, xmax = -1e300, zmin = 1e300, zmax = -1e300, rmax = 0.0;
+    };
+    std::vector<Bounds> bounds_;
     // A range's scratch holds at least this many candidates: 8 KB, so that no two ranges'
     // scratch blocks share a cache line.
     static constexpr std::size_t scratch_size = 1024;

@@ -368,17 +368,43 @@ void World::find_disks_near_walls() {
     const auto &p = particles;
     const double u = base_u_, reach = 2.0 * nlist_.skin();
     const double x_right = def_.box.width + u;
-    wall_near_.clear();
-    for (std::size_t i = 0; i < p.size(); ++i) {
+    disks_where(wall_near_, [&](std::size_t i) {
         if (p.fixed[i] || p.driven[i])
-            continue;
+            return false;
         const double r = p.r[i] + reach;
-        if (p.x[i] - u < r || x_right - p.x[i] < r || p.z[i] < r)
-            wall_near_.push_back(static_cast<std::uint32_t>(i));
-    }
+        return p.x[i] - u < r || x_right - p.x[i] < r || p.z[i] < r;
+    });
     wall_near_rebuild_ = nlist_.rebuilds();
     wall_near_n_ = p.size();
     wall_near_u_ = u;
+}
+
+// The disks i, ascending, for which keep(i): each thread tests those of its range of the
+// step's disks (whose state is in its cache: a scan of all on one thread takes every line
+// of the other's disks from it, and the other takes them back when it next moves them).
+template <class Keep> void World::disks_where(std::vector<std::uint32_t> &out, Keep &&keep) {
+    const std::size_t n = particles.size();
+    const bool split = split_disks_.covers(n);
+    const int threads = split ? split_disks_.threads() : 1;
+    const auto nt = static_cast<std::size_t>(threads);
+    found_.resize(nt);
+    in_threads(threads, [&] {
+        each_range(nt, [&](std::size_t r) {
+            // A vector of its own, moved out and back (found_'s vectors sit side by side).
+            std::vector<std::uint32_t> mine = std::move(found_[r]);
+            mine.clear();
+            const auto t = static_cast<int>(r);
+            for (std::size_t i = split ? split_disks_.begin(t) : 0,
+                             end = split ? split_disks_.end(t) : n;
+                 i < end; ++i)
+                if (keep(i))
+                    mine.push_back(static_cast<std::uint32_t>(i));
+            found_[r] = std::move(mine);
+        });
+    });
+    out.clear();
+    for (const auto &part : found_)
+        out.insert(out.end(), part.begin(), part.end());
 }
 
 void World::prepare_walls() {
@@ -484,14 +510,14 @@ void World::integrate(std::size_t begin, std::size_t end) {
 void World::deactivate_fallen() {
     auto &p = particles;
     const double floor_end = def_.box.width + def_.box.floor_length + base_u_;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        if (p.fixed[i] || p.driven[i] || !p.active[i])
-            continue;
-        if (p.x[i] > floor_end && p.z[i] < -2.0 * p.r[i]) {
-            p.fix(i);
-            p.active[i] = 0;
-            ++lost_;
-        }
+    disks_where(fallen_, [&](std::size_t i) {
+        return !(p.fixed[i] || p.driven[i] || !p.active[i]) && p.x[i] > floor_end &&
+               p.z[i] < -2.0 * p.r[i];
+    });
+    for (const std::uint32_t i : fallen_) {
+        p.fix(i);
+        p.active[i] = 0;
+        ++lost_;
     }
 }
 

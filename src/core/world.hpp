@@ -218,6 +218,9 @@ private:
     std::size_t wall_near_n_ = 0;
     double wall_near_u_ = 0.0;
     void find_disks_near_walls();
+    template <class Keep> void disks_where(std::vector<std::uint32_t> &out, Keep &&keep);
+    std::vector<std::vector<std::uint32_t>> found_; // per range of disks, disks_where's
+    std::vector<std::uint32_t> fallen_;
     double time_ = 0.0;
     double base_u_ = 0.0, base_v_ = 0.0, base_a_ = 0.0; // at time_
     bool moves_base_ = false;

@@ -2,6 +2,7 @@
 // sliding on the floor, inclines, rolling, energy conservation, the stability limit.
 // Every tolerance is derived from the time step or from a neglected term named beside it.
 #include "core/contact_law.hpp"
+#include "core/threads.hpp"
 #include "core/world.hpp"
 
 #include <gtest/gtest.h>
@@ -163,6 +164,40 @@ TEST(Fixed, DisksStoredAroundFixedOnesRestOnThemAndFall) {
         EXPECT_EQ(p.vz[i], 0.0);
         EXPECT_EQ(p.omega[i], 0.0);
         EXPECT_EQ(p.theta[i], 0.0);
+    }
+}
+
+// Enough disks for the threads (5200), in columns 0.25 m apart: those over the floor land on
+// it and stack, those past its end fall on and are lost once below -2 r (a fall of 1.1 to
+// 4.1 m: 0.47 to 0.91 s). The walls' disks and the lost ones are found by each thread for
+// its own disks: the same world for one thread or two.
+TEST(Floor, DisksPastTheEndOfTheFloorAreLostWhateverTheThreads) {
+    const double r = 0.05, dt = 1e-3;
+    const auto run = [&](int threads) {
+        set_thread_count(threads);
+        World w(on_floor(dt, 0.2, 11.0)); // the floor ends at x = 110 m
+        for (int row = 0; row < 13; ++row)
+            for (int col = 0; col < 400; ++col)
+                w.particles.add(60.125 + 0.25 * col, 1.0 + 0.25 * row, r, 2000.0);
+        w.initialise();
+        for (int k = 0; k < 1024; ++k)
+            w.step();
+        set_thread_count(0);
+        return w;
+    };
+    const World one = run(1), two = run(2);
+    EXPECT_EQ(one.lost_count(), 200U * 13U);
+    EXPECT_EQ(two.lost_count(), one.lost_count());
+    const auto &p = two.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+        const bool past = p.x0[i] > 110.0;
+        EXPECT_EQ(p.active[i] == 0, past) << i;
+        EXPECT_EQ(p.fixed[i] != 0, past) << i;
+        if (!past) {
+            EXPECT_GT(p.z[i], 0.9 * r) << i; // held by the floor
+        }
+        EXPECT_EQ(p.x[i], one.particles.x[i]) << i;
+        EXPECT_EQ(p.z[i], one.particles.z[i]) << i;
     }
 }
 
