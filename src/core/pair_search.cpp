@@ -35,7 +35,8 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
     // Each thread takes a contiguous range of disks and lists their pairs (i, j > i) sorted
     // by j; the ranges are read in order, so the list is the same for any thread count.
     // The cells of one row of the 3 x 3 block around a disk are consecutive, so their disks
-    // are one run of cell_items_: three runs to scan. Every candidate goes through the same
+    // are one run of cell_items_: three runs to scan, each from its first cell with a disk
+    // after i (a cell's disks are in increasing index). Every candidate goes through the same
     // arithmetic and is kept by moving the end of the list (whether a candidate is kept is
     // a coin toss for a branch predictor).
     const auto find_for = [&](std::size_t i, std::vector<IndexPair> &into,
@@ -54,8 +55,16 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
         const double xi = p.x[i], zi = p.z[i], ri = p.r[i];
         const bool fixed_i = p.fixed[i] != 0;
         for (std::size_t bz = z_lo; bz <= z_hi; ++bz) {
-            const std::uint32_t end = cell_start_[bz * nx + x_hi + 1];
-            for (std::uint32_t k = cell_start_[bz * nx + x_lo]; k < end; ++k) {
+            std::size_t c = bz * nx + x_lo;
+            const std::size_t c_end = bz * nx + x_hi + 1;
+            // Not the leading cells whose disks all come before i (a cell's disks are in
+            // increasing index, its last the highest): in row order the row below and the
+            // cell to the left, four of the nine.
+            while (c < c_end && (cell_start_[c + 1] == cell_start_[c] ||
+                                 cell_items_[cell_start_[c + 1] - 1] <= ii))
+                ++c;
+            const std::uint32_t end = cell_start_[c_end];
+            for (std::uint32_t k = cell_start_[c]; k < end; ++k) {
                 const std::uint32_t j = cell_items_[k];
                 const double dx = p.x[j] - xi;
                 const double dz = p.z[j] - zi;
