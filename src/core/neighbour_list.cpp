@@ -20,25 +20,36 @@ bool NeighbourList::update(const ParticleStore &p, const WorkSplit &split,
     // Each thread tests the disks of its range of the step's split: the disks it has just
     // moved, whose positions are in its own cache (equal ranges would have each thread read
     // some of the other's).
-    const double limit2 = 0.25 * skin_ * skin_;
     const auto ranges = static_cast<std::size_t>(split.threads());
-    moved_.assign(ranges, 0);
+    begin_test(ranges);
     in_threads(split.threads(), [&] {
         each_range(ranges, [&](std::size_t r) {
-            int moved = 0;
             const auto t = static_cast<int>(r);
-            for (std::size_t k = split.begin(t); k < split.end(t); ++k) {
-                const double dx = p.x[k] - x_ref_[k];
-                const double dz = p.z[k] - z_ref_[k];
-                moved |= (dx * dx + dz * dz > limit2) ? 1 : 0;
-            }
-            moved_[r] = static_cast<std::uint8_t>(moved);
+            test(p, split.begin(t), split.end(t), r);
         });
     });
-    const bool any = std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
+    const bool any = moved(p);
     if (any)
         rebuild(p, &search);
     return any;
+}
+
+void NeighbourList::test(const ParticleStore &p, std::size_t begin, std::size_t end,
+                         std::size_t r) {
+    if (x_ref_.size() != p.size())
+        return; // moved() says so
+    const double limit2 = 0.25 * skin_ * skin_;
+    int moved = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+        const double dx = p.x[k] - x_ref_[k];
+        const double dz = p.z[k] - z_ref_[k];
+        moved |= (dx * dx + dz * dz > limit2) ? 1 : 0;
+    }
+    moved_[r] = static_cast<std::uint8_t>(moved);
+}
+
+bool NeighbourList::moved(const ParticleStore &p) const {
+    return x_ref_.size() != p.size() || std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
 }
 
 std::size_t NeighbourList::first_pair_of(std::size_t i) const {

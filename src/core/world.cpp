@@ -99,9 +99,8 @@ void World::step() {
         const int threads = parallel_worth(n) ? thread_count() : 1;
         split_pairs_.prepare(n, threads);
         split_disks_.prepare(n, threads);
-        nlist_.update(particles, split_disks_, split_pairs_);
     }
-    forces_and_update();
+    forces_and_update(true);
     ++steps_;
     time_ = static_cast<double>(steps_) * def_.dt; // no accumulated rounding
     if ((steps_ & 63U) == 0)
@@ -113,8 +112,10 @@ void World::step() {
 // barrier a thread reads any disk's state and writes its own pairs' and bonds' slots; after
 // it, it reads the slots of any pair of its disks and writes its own disks only. So no
 // thread reads what another writes in the same half, and a disk's result does not depend on
-// the ranges.
-void World::forces_and_update() {
+// the ranges. With test_skin the pass begins with the neighbour list's skin test, each
+// thread for its range of split_disks_ (the disks it has just moved); if a disk has moved
+// too far the pass stops there, the list is rebuilt and the pass run again without it.
+void World::forces_and_update(bool test_skin) {
     using clock = std::chrono::steady_clock;
     auto &p = particles;
     auto &sec = profile_.seconds;
@@ -151,10 +152,29 @@ void World::forces_and_update() {
         return std::chrono::duration<double>(b - a).count();
     };
     const auto now = [timed] { return timed ? clock::now() : clock::time_point{}; };
-    // The main thread's times per stage: contacts, bonds, walls, integrate.
+    // The main thread's times per stage: contacts, bonds, walls, integrate; and the skin test.
     std::array<double, 4> main{};
+    double main_tested = 0.0;
+    if (test_skin)
+        nlist_.begin_test(tt);
+    bool rebuild = false;
     in_threads(threads, [&] {
         std::array<double, 4> own{};
+        if (test_skin) {
+            const auto t0 = now();
+            each_range(tt, [&](std::size_t ru) {
+                const auto r = static_cast<int>(ru);
+                nlist_.test(p, split_disks_.begin(r), split_disks_.end(r), ru);
+            });
+#pragma omp barrier
+            const bool moved = nlist_.moved(p);
+            if (thread_index() == 0) {
+                main_tested = seconds(t0, now());
+                rebuild = moved;
+            }
+            if (moved)
+                return; // every thread, after the same barrier
+        }
         each_range(tt, [&](std::size_t ru) {
             const auto r = static_cast<int>(ru);
             const auto t0 = now();
@@ -204,13 +224,24 @@ void World::forces_and_update() {
         if (thread_index() == 0)
             main = own;
     });
+    if (rebuild) {
+        if (profiling)
+            sec[1] += seconds(start, clock::now());
+        {
+            StageTimer t(profiling, sec[1]);
+            nlist_.rebuild(p, &split_pairs_);
+        }
+        forces_and_update(false);
+        return;
+    }
     if (profiling) {
+        sec[1] += main_tested;
         sec[2] += main[0];
         sec[4] += main[1];
         sec[3] += main[2];
         sec[5] += main[3];
         // The main thread's time in the pass that was not its own work.
-        const double busy = main[0] + main[1] + main[2] + main[3];
+        const double busy = main_tested + main[0] + main[1] + main[2] + main[3];
         sec[6] += std::max(0.0, seconds(start, clock::now()) - busy);
     }
     if (threads > 1) {

@@ -175,7 +175,7 @@ private:
     void apply_schedule();
     // The forces and the update to t + dt, in one pass of the threads over their ranges of
     // disks (WorkSplit), with one barrier between the pair forces and their sums.
-    void forces_and_update();
+    void forces_and_update(bool test_skin);
     void prepare_contacts();
     void size_pair_slots(); // the pairs' force slots at the list's length
     template <bool RefreshMasses> void contact_slots(std::size_t begin, std::size_t end);

@@ -5,6 +5,7 @@
 #include "core/neighbour_list.hpp"
 #include "core/pair_search.hpp"
 #include "core/threads.hpp"
+#include "core/world.hpp"
 
 #include <gtest/gtest.h>
 
@@ -153,6 +154,39 @@ TEST(NeighbourList, CarriesTheHistoryOfSurvivingPairsAcrossARebuild) {
     }
     EXPECT_GT(kept, 1000U);
     EXPECT_GT(fresh, 10U);
+}
+
+// The skin rule in a world's step: the list is rebuilt at the first step that begins with a
+// disk more than half the skin (0.0125 m) from where it was at the last rebuild. One disk
+// moves at 0.8 m/s, dt = 1e-4 s: 8e-5 m a step, 0.01248 m after 156 steps, 0.01256 after 157;
+// so each rebuild comes 157 steps after the last. The moving disk is stored after 4999 at
+// rest (apart, in open space) or alone: on two threads it is in the second one's disks.
+TEST(NeighbourList, AWorldRebuildsOnceADiskHasMovedHalfTheSkinWhateverTheThreads) {
+    for (const int resting : {0, 4999}) {
+        for (const int threads : {1, 2}) {
+            set_thread_count(threads);
+            WorldDef d;
+            d.dt = 1e-4;
+            d.gx = d.gz = 0.0;
+            d.skin = 0.025;
+            d.box.left = d.box.right = d.box.bottom = false;
+            World w(d);
+            for (int k = 0; k < resting; ++k)
+                w.particles.add(0.5 * (k % 100), 5.0 + 0.5 * (k / 100), 0.1, 2000.0);
+            w.particles.add(-5.0, 0.0, 0.1, 2000.0, 0.8, 0.0);
+            w.initialise();
+            ASSERT_EQ(w.neighbours().rebuilds(), 1U);
+            std::vector<int> at;
+            for (int step = 1; step <= 500; ++step) {
+                const auto before = w.neighbours().rebuilds();
+                w.step();
+                if (w.neighbours().rebuilds() != before)
+                    at.push_back(step);
+            }
+            set_thread_count(0);
+            EXPECT_EQ(at, (std::vector<int>{158, 315, 472})) << resting << " " << threads;
+        }
+    }
 }
 
 } // namespace
