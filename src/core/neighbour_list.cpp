@@ -5,34 +5,8 @@
 
 #include <algorithm>
 #include <cstddef>
-#include <stdexcept>
 
 namespace mdem {
-
-bool NeighbourList::update(const ParticleStore &p, const WorkSplit &split,
-                           const WorkSplit &search) {
-    if (!split.covers(p.size()) || !search.covers(p.size()))
-        throw std::logic_error("NeighbourList::update: a split is not for these disks");
-    if (x_ref_.size() != p.size()) {
-        rebuild(p, &search);
-        return true;
-    }
-    // Each thread tests the disks of its range of the step's split: the disks it has just
-    // moved, whose positions are in its own cache (equal ranges would have each thread read
-    // some of the other's).
-    const auto ranges = static_cast<std::size_t>(split.threads());
-    begin_test(ranges);
-    in_threads(split.threads(), [&] {
-        each_range(ranges, [&](std::size_t r) {
-            const auto t = static_cast<int>(r);
-            test(p, split.begin(t), split.end(t), r);
-        });
-    });
-    const bool any = moved(p);
-    if (any)
-        rebuild(p, &search);
-    return any;
-}
 
 void NeighbourList::test(const ParticleStore &p, std::size_t begin, std::size_t end,
                          std::size_t r) {

@@ -23,14 +23,12 @@ class NeighbourList {
 public:
     explicit NeighbourList(double skin = 0.025) : skin_(skin) {}
 
-    // Rebuilds if needed; returns true if it did. `split` (prepared for p.size()) gives the
-    // ranges of disks whose displacements each thread tests, `search` those whose pairs each
-    // thread finds in a rebuild (the threads that will compute them).
-    bool update(const ParticleStore &p, const WorkSplit &split, const WorkSplit &search);
-    // The same test in parts, for a caller that runs it on its own threads: begin_test for
-    // `ranges` ranges, then test(r) for each range of disks (any thread, each range once),
-    // then moved() after they all have: whether a disk has moved more than half the skin
-    // since the last rebuild. A list never built, or built for other disks, has moved.
+    // The skin test, in parts for a caller that runs it on its own threads: begin_test for
+    // `ranges` ranges, then test(r) for each range of disks (any thread, each range once;
+    // best the thread that has just moved them, whose cache holds their positions), then
+    // moved() after they all have: whether a disk has moved more than half the skin since
+    // the last rebuild, when the list must be rebuilt. A list never built, or built for
+    // other disks, has moved.
     void begin_test(std::size_t ranges) { moved_.assign(ranges, 0); }
     void test(const ParticleStore &p, std::size_t begin, std::size_t end, std::size_t r);
     bool moved(const ParticleStore &p) const;
