@@ -1,6 +1,7 @@
 #include "core/pair_search.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstddef>
 
@@ -19,12 +20,16 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
     for (auto &part : local_)
         part.clear(); // keeping their memory for the next search
     const std::size_t n = p.size();
-    // The ranges: the caller's split when it has one for these disks, else equal ranges.
+    // The threads: the caller's split's when it has one for these disks. Their ranges are the
+    // search's own, moved from search to search so that the threads finish together (the
+    // cost of a disk's search varies along the storage order: the floor's grains, the free
+    // surface).
     const bool by_split = split != nullptr && split->covers(n);
     const int threads = by_split ? split->threads() : parallel_worth(n) ? thread_count() : 1;
     const auto nr = static_cast<std::size_t>(threads);
+    balance_.prepare(n, threads);
     const auto first = [&](std::size_t r) {
-        return r == nr ? n : by_split ? split->begin(static_cast<int>(r)) : r * n / nr;
+        return r == nr ? n : balance_.begin(static_cast<int>(r));
     };
     local_.resize(nr);
     candidates_.resize(nr);
@@ -162,6 +167,7 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
                     cell_items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
         }
         each_range(nr, [&](std::size_t r) {
+            const auto t0 = std::chrono::steady_clock::now();
             const std::size_t begin = first(r), end = first(r + 1);
             std::vector<IndexPair> mine = std::move(local_[r]);
             std::vector<IndexPair> candidates = std::move(candidates_[r]);
@@ -173,8 +179,12 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
                     find_for(i, mine, candidates);
             local_[r] = std::move(mine);
             candidates_[r] = std::move(candidates);
+            const std::chrono::duration<double> busy = std::chrono::steady_clock::now() - t0;
+            balance_.record(static_cast<int>(r), busy.count());
         });
     });
+    if (h > 0.0)
+        balance_.rebalance();
 }
 
 } // namespace mdem

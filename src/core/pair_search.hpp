@@ -18,9 +18,10 @@ struct IndexPair {
 
 class PairSearch {
 public:
-    // Finds the pairs, replacing those found before: part r from the disks of range r of
-    // `split` (when given and prepared for these disks), on the thread of that range, or of
-    // equal ranges. The list is the same for any ranges.
+    // Finds the pairs, replacing those found before, on the threads of `split` (when given
+    // and prepared for these disks; else as many as are worth it): part r from the disks of
+    // range r, on its own thread, the ranges moved from search to search so that the threads
+    // finish together. The list is the same for any ranges.
     void find(const ParticleStore &p, double factor, double pad, const WorkSplit *split = nullptr);
     // The pairs found, in order, as consecutive runs (one per thread that searched): read in
     // place, never joined into one list.
@@ -39,6 +40,7 @@ private:
     static constexpr std::size_t scratch_size = 1024;
     std::vector<std::vector<IndexPair>> local_;      // per range of disks
     std::vector<std::vector<IndexPair>> candidates_; // per range, scratch
+    WorkSplit balance_;                              // the ranges of the threads
 };
 
 } // namespace mdem

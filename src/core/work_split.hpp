@@ -15,10 +15,9 @@ namespace mdem {
 
 class WorkSplit {
 public:
-    // Ranges are cut at multiples of this many disks (a cache line holds 8 doubles). The disk
-    // arrays are not aligned to lines (a large block from malloc starts 16 bytes into one),
-    // so two neighbouring ranges share one line of each array at their cut; arrays aligned
-    // to lines were measured and gained nothing (one line per array and step).
+    // Ranges are cut at multiples of this many disks (a cache line holds 8 doubles; the disk
+    // arrays start on a line, core/vectors.hpp), so that two ranges share no line of a disk
+    // array.
     static constexpr std::size_t grain = 8;
 
     // Makes the split ready for n disks and `threads` threads: equal ranges the first time,
