@@ -22,6 +22,8 @@ add_subdirectory(cli)
 add_test(NAME Determinism.UnderAThreadLimitOfTwo
          COMMAND mdem_regression_tests --gtest_filter=Determinism.*)
 add_test(NAME PairSearch.UnderAThreadLimitOfTwo
-         COMMAND mdem_unit_tests --gtest_filter=PairSearch.*:Incidence.*)
+         COMMAND mdem_unit_tests --gtest_filter=PairSearch.*:Incidence.*:NeighbourList.*)
+add_test(NAME LostDisks.UnderAThreadLimitOfTwo
+         COMMAND mdem_physics_tests --gtest_filter=Floor.DisksPastTheEndOfTheFloor*)
 set_tests_properties(Determinism.UnderAThreadLimitOfTwo PairSearch.UnderAThreadLimitOfTwo
-                     PROPERTIES ENVIRONMENT OMP_THREAD_LIMIT=2)
+                     LostDisks.UnderAThreadLimitOfTwo PROPERTIES ENVIRONMENT OMP_THREAD_LIMIT=2)

@@ -1,7 +1,8 @@
 // NeighbourList keeps every pair of disks closer than r_i + r_j + skin, found with a cell
 // list and kept sorted by (i, j). Each pair carries the tangential history of its contact;
 // when the list is rebuilt the history of surviving pairs is carried over by a merge of the
-// two sorted lists. It is rebuilt when a disk has moved more than half the skin.
+// two sorted lists. Its skin test says when it must be rebuilt: once a disk has moved more
+// than half the skin since the last rebuild.
 #pragma once
 
 #include "core/incidence.hpp"
@@ -24,7 +25,8 @@ public:
     explicit NeighbourList(double skin = 0.025) : skin_(skin) {}
 
     // The skin test, in parts for a caller that runs it on its own threads: begin_test for
-    // `ranges` ranges, then test(r) for each range of disks (any thread, each range once;
+    // `ranges` ranges, then test(p, begin, end, r) for each range r of disks [begin, end)
+    // (any thread, each range once;
     // best the thread that has just moved them, whose cache holds their positions), then
     // moved() after they all have: whether a disk has moved more than half the skin since
     // the last rebuild, when the list must be rebuilt. A list never built, or built for
@@ -32,7 +34,7 @@ public:
     void begin_test(std::size_t ranges) { moved_.assign(ranges, 0); }
     void test(const ParticleStore &p, std::size_t begin, std::size_t end, std::size_t r);
     bool moved(const ParticleStore &p) const;
-    // Finds the pairs anew (by the ranges of `split`, when given: core/pair_search.hpp).
+    // Finds the pairs anew, on the threads of `split` when given (core/pair_search.hpp).
     void rebuild(const ParticleStore &p, const WorkSplit *split = nullptr);
 
     std::vector<PairContact> &pairs() { return pairs_; }

@@ -21,12 +21,15 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
         part.clear(); // keeping their memory for the next search
     const std::size_t n = p.size();
     // The threads: the caller's split's when it has one for these disks. Their ranges are the
-    // search's own, moved from search to search so that the threads finish together (the
-    // cost of a disk's search varies along the storage order: the floor's grains, the free
-    // surface).
+    // search's own: first the caller's (a step's pair ranges: each thread finds the pairs it
+    // will compute), then moved from search to search so that the threads finish together
+    // (the cost of a disk's search varies along the storage order: the floor's grains, the
+    // free surface).
     const bool by_split = split != nullptr && split->covers(n);
     const int threads = by_split ? split->threads() : parallel_worth(n) ? thread_count() : 1;
     const auto nr = static_cast<std::size_t>(threads);
+    if (by_split && !(balance_.covers(n) && balance_.threads() == threads))
+        balance_ = *split;
     balance_.prepare(n, threads);
     const auto first = [&](std::size_t r) {
         return r == nr ? n : balance_.begin(static_cast<int>(r));

@@ -20,8 +20,9 @@ class PairSearch {
 public:
     // Finds the pairs, replacing those found before, on the threads of `split` (when given
     // and prepared for these disks; else as many as are worth it): part r from the disks of
-    // range r, on its own thread, the ranges moved from search to search so that the threads
-    // finish together. The list is the same for any ranges.
+    // range r, on its own thread; the ranges start as those of `split` (else equal) and move
+    // from search to search so that the threads finish together. The list is the same for
+    // any ranges.
     void find(const ParticleStore &p, double factor, double pad, const WorkSplit *split = nullptr);
     // The pairs found, in order, as consecutive runs (one per thread that searched): read in
     // place, never joined into one list.

@@ -15,9 +15,9 @@ namespace mdem {
 
 class WorkSplit {
 public:
-    // Ranges are cut at multiples of this many disks (a cache line holds 8 doubles; the disk
-    // arrays start on a line, core/vectors.hpp), so that two ranges share no line of a disk
-    // array.
+    // Ranges are cut at multiples of this many disks (a cache line holds 8 doubles; the
+    // particle store's arrays start on a line, core/vectors.hpp), so that two ranges share no
+    // line of those.
     static constexpr std::size_t grain = 8;
 
     // Makes the split ready for n disks and `threads` threads: equal ranges the first time,

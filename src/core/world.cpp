@@ -146,8 +146,7 @@ void World::forces_and_update(bool test_skin) {
             std::lower_bound(wall_near_.begin(), wall_near_.end(), d) - wall_near_.begin());
     }
     const auto start = timed ? clock::now() : clock::time_point{};
-    if (profiling)
-        sec[2] += std::chrono::duration<double>(start - prep).count();
+    const double prepared = profiling ? std::chrono::duration<double>(start - prep).count() : 0.0;
     const auto seconds = [](clock::time_point a, clock::time_point b) {
         return std::chrono::duration<double>(b - a).count();
     };
@@ -166,10 +165,11 @@ void World::forces_and_update(bool test_skin) {
                 const auto r = static_cast<int>(ru);
                 nlist_.test(p, split_disks_.begin(r), split_disks_.end(r), ru);
             });
+            const auto t1 = now();
 #pragma omp barrier
             const bool moved = nlist_.moved(p);
             if (thread_index() == 0) {
-                main_tested = seconds(t0, now());
+                main_tested = seconds(t0, t1);
                 rebuild = moved;
             }
             if (moved)
@@ -225,8 +225,9 @@ void World::forces_and_update(bool test_skin) {
             main = own;
     });
     if (rebuild) {
+        // The preparation and the test were for the old list: the neighbour stage's time.
         if (profiling)
-            sec[1] += seconds(start, clock::now());
+            sec[1] += prepared + seconds(start, clock::now());
         {
             StageTimer t(profiling, sec[1]);
             nlist_.rebuild(p, &split_pairs_);
@@ -236,7 +237,7 @@ void World::forces_and_update(bool test_skin) {
     }
     if (profiling) {
         sec[1] += main_tested;
-        sec[2] += main[0];
+        sec[2] += prepared + main[0];
         sec[4] += main[1];
         sec[3] += main[2];
         sec[5] += main[3];

@@ -174,7 +174,9 @@ public:
 private:
     void apply_schedule();
     // The forces and the update to t + dt, in one pass of the threads over their ranges of
-    // disks (WorkSplit), with one barrier between the pair forces and their sums.
+    // disks (WorkSplit), with one barrier between the pair forces and their sums; with
+    // test_skin, the neighbour list's skin test first (and a barrier), and on a disk moved
+    // too far the list rebuilt and the pass run again without it.
     void forces_and_update(bool test_skin);
     void prepare_contacts();
     void size_pair_slots(); // the pairs' force slots at the list's length

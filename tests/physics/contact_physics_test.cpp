@@ -170,7 +170,7 @@ TEST(Fixed, DisksStoredAroundFixedOnesRestOnThemAndFall) {
 // Enough disks for the threads (5200), in columns 0.25 m apart: those over the floor land on
 // it and stack, those past its end fall on and are lost once below -2 r (a fall of 1.1 to
 // 4.1 m: 0.47 to 0.91 s). The walls' disks and the lost ones are found by each thread for
-// its own disks: the same world for one thread or two.
+// its own disks: the same world for one thread, two or three.
 TEST(Floor, DisksPastTheEndOfTheFloorAreLostWhateverTheThreads) {
     const double r = 0.05, dt = 1e-3;
     const auto run = [&](int threads) {
@@ -185,19 +185,22 @@ TEST(Floor, DisksPastTheEndOfTheFloorAreLostWhateverTheThreads) {
         set_thread_count(0);
         return w;
     };
-    const World one = run(1), two = run(2);
+    const World one = run(1);
     EXPECT_EQ(one.lost_count(), 200U * 13U);
-    EXPECT_EQ(two.lost_count(), one.lost_count());
-    const auto &p = two.particles;
-    for (std::size_t i = 0; i < p.size(); ++i) {
-        const bool past = p.x0[i] > 110.0;
-        EXPECT_EQ(p.active[i] == 0, past) << i;
-        EXPECT_EQ(p.fixed[i] != 0, past) << i;
-        if (!past) {
-            EXPECT_GT(p.z[i], 0.9 * r) << i; // held by the floor
+    for (const int threads : {2, 3}) {
+        const World w = run(threads);
+        EXPECT_EQ(w.lost_count(), one.lost_count());
+        const auto &p = w.particles;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+            const bool past = p.x0[i] > 110.0;
+            EXPECT_EQ(p.active[i] == 0, past) << i;
+            EXPECT_EQ(p.fixed[i] != 0, past) << i;
+            if (!past) {
+                EXPECT_GT(p.z[i], 0.9 * r) << i; // held by the floor
+            }
+            EXPECT_EQ(p.x[i], one.particles.x[i]) << i;
+            EXPECT_EQ(p.z[i], one.particles.z[i]) << i;
         }
-        EXPECT_EQ(p.x[i], one.particles.x[i]) << i;
-        EXPECT_EQ(p.z[i], one.particles.z[i]) << i;
     }
 }
 

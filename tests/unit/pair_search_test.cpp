@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <random>
 #include <set>
 #include <utility>
@@ -159,11 +160,12 @@ TEST(NeighbourList, CarriesTheHistoryOfSurvivingPairsAcrossARebuild) {
 // The skin rule in a world's step: the list is rebuilt at the first step that begins with a
 // disk more than half the skin (0.0125 m) from where it was at the last rebuild. One disk
 // moves at 0.8 m/s, dt = 1e-4 s: 8e-5 m a step, 0.01248 m after 156 steps, 0.01256 after 157;
-// so each rebuild comes 157 steps after the last. The moving disk is stored after 4999 at
-// rest (apart, in open space) or alone: on two threads it is in the second one's disks.
+// so each rebuild comes 157 steps after the last. The moving disk is alone, or stored
+// before or after 4999 at rest (apart, in open space): in the first thread's disks or in
+// the last one's.
 TEST(NeighbourList, AWorldRebuildsOnceADiskHasMovedHalfTheSkinWhateverTheThreads) {
-    for (const int resting : {0, 4999}) {
-        for (const int threads : {1, 2}) {
+    for (const int resting : {0, 4999, -4999}) {
+        for (const int threads : {1, 2, 3}) {
             set_thread_count(threads);
             WorldDef d;
             d.dt = 1e-4;
@@ -171,9 +173,15 @@ TEST(NeighbourList, AWorldRebuildsOnceADiskHasMovedHalfTheSkinWhateverTheThreads
             d.skin = 0.025;
             d.box.left = d.box.right = d.box.bottom = false;
             World w(d);
-            for (int k = 0; k < resting; ++k)
-                w.particles.add(0.5 * (k % 100), 5.0 + 0.5 * (k / 100), 0.1, 2000.0);
-            w.particles.add(-5.0, 0.0, 0.1, 2000.0, 0.8, 0.0);
+            const auto add_resting = [&] {
+                for (int k = 0; k < std::abs(resting); ++k)
+                    w.particles.add(0.5 * (k % 100), 5.0 + 0.5 * (k / 100), 0.1, 2000.0);
+            };
+            if (resting < 0)
+                w.particles.add(-5.0, 0.0, 0.1, 2000.0, 0.8, 0.0);
+            add_resting();
+            if (resting >= 0)
+                w.particles.add(-5.0, 0.0, 0.1, 2000.0, 0.8, 0.0);
             w.initialise();
             ASSERT_EQ(w.neighbours().rebuilds(), 1U);
             std::vector<int> at;

@@ -46,6 +46,15 @@ TEST(Staggered, GrowsShrinksAndCopiesLikeAVector) {
     EXPECT_EQ(w[1234], 617.0);
     Array<std::uint32_t> e(0);
     EXPECT_TRUE(e.empty());
+    EXPECT_TRUE(Staggered<double>{} == Staggered<std::uint32_t>{}); // any two are equal
+}
+
+TEST(Staggered, ArraysBelowSixteenKilobytesComeFromThePlainAllocator) {
+    const Array<double> small(100, 1.0);  // 800 bytes: wherever the allocator puts it
+    const Array<double> large(2048, 1.0); // 16 KB: on a line, at one of the 16 places
+    EXPECT_EQ(in_page(large.data()) % 256, 0U);
+    EXPECT_EQ(small.back(), 1.0);
+    EXPECT_EQ(large.back(), 1.0);
 }
 
 TEST(Staggered, TheDiskArraysOfAStoreDoNotShareAPlaceInAPage) {
