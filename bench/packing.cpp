@@ -5,7 +5,6 @@
 #include "scenario/scenario_loader.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <numeric>
@@ -41,20 +40,14 @@ TiledPacking tile_cliff(const Assembly &tile, std::size_t n) {
         return all.x[a] + all.r[a] < all.x[b] + all.r[b];
     });
     order.resize(n);
-    // Storage order of a deposition: bands of 2.1 r_max, left to right in each.
-    double rmax = 0.0;
-    for (double r : all.r)
-        rmax = std::max(rmax, r);
-    const double band = 2.1 * rmax;
-    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-        const auto ba = static_cast<long>(std::floor(all.z[a] / band));
-        const auto bb = static_cast<long>(std::floor(all.z[b] / band));
-        return ba != bb ? ba < bb : all.x[a] < all.x[b];
-    });
-    for (std::size_t k : order) {
-        out.disks.add(all.x[k], all.z[k], all.r[k]);
-        out.height = std::max(out.height, all.z[k] + all.r[k]);
-        out.width = std::max(out.width, all.x[k] + all.r[k]);
+    Assembly kept;
+    for (const std::size_t k : order)
+        kept.add(all.x[k], all.z[k], all.r[k]);
+    // Stored as a deposition is, whatever n (the world itself does so from 4096 disks).
+    for (const std::size_t k : band_order(kept)) {
+        out.disks.add(kept.x[k], kept.z[k], kept.r[k]);
+        out.height = std::max(out.height, kept.z[k] + kept.r[k]);
+        out.width = std::max(out.width, kept.x[k] + kept.r[k]);
     }
     // Whole tiles keep the tile's box (their last disks press into its wall by their overlap).
     if (n % tile.size() == 0)

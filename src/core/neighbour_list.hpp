@@ -26,11 +26,10 @@ public:
 
     // The skin test, in parts for a caller that runs it on its own threads: begin_test for
     // `ranges` ranges, then test(p, begin, end, r) for each range r of disks [begin, end)
-    // (any thread, each range once;
-    // best the thread that has just moved them, whose cache holds their positions), then
-    // moved() after they all have: whether a disk has moved more than half the skin since
-    // the last rebuild, when the list must be rebuilt. A list never built, or built for
-    // other disks, has moved.
+    // (any thread, each range once; best the thread that has just moved them, whose cache
+    // holds their positions), then moved() after they all have: whether a disk has moved
+    // more than half the skin since the last rebuild, when the list must be rebuilt. A list
+    // never built, or built for other disks, has moved.
     void begin_test(std::size_t ranges) { moved_.assign(ranges, 0); }
     void test(const ParticleStore &p, std::size_t begin, std::size_t end, std::size_t r);
     bool moved(const ParticleStore &p) const;

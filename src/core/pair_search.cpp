@@ -93,11 +93,6 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
         }
         into.insert(into.end(), out, out + kept);
     };
-    // Range r of the disks into part r. The thread works on vectors of its own (moved out and
-    // back): the vectors' ends, moved for every disk, would otherwise sit side by side in
-    // local_ and share a cache line between the threads, and two small scratch blocks could
-    // share one too (a line goes from core to core at every write: the search ran no faster
-    // on two threads than on one).
     // The disks are binned on the threads, each range by its own thread (whose cache holds
     // them): their bounds, then each disk's cell; only the count of the cells' disks is
     // serial, and it reads the cells alone.
@@ -105,13 +100,8 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
         each_range(nr, [&](std::size_t r) {
             Bounds b;
             for (std::size_t i = first(r); i < first(r + 1); ++i) {
-                if (!p.active[i])
-                    continue;
-                b.xmin = std::min(b.xmin, p.x[i]);
-                b.xmax = std::max(b.xmax, p.x[i]);
-                b.zmin = std::min(b.zmin, p.z[i]);
-                b.zmax = std::max(b.zmax, p.z[i]);
-                b.rmax = std::max(b.rmax, p.r[i]);
+                if (p.active[i])
+                    b.take(p.x[i], p.x[i], p.z[i], p.z[i], p.r[i]);
             }
             bounds_[r] = b;
         });
@@ -119,13 +109,8 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
 #pragma omp single
         {
             Bounds all;
-            for (const Bounds &b : bounds_) {
-                all.xmin = std::min(all.xmin, b.xmin);
-                all.xmax = std::max(all.xmax, b.xmax);
-                all.zmin = std::min(all.zmin, b.zmin);
-                all.zmax = std::max(all.zmax, b.zmax);
-                all.rmax = std::max(all.rmax, b.rmax);
-            }
+            for (const Bounds &b : bounds_)
+                all.take(b.xmin, b.xmax, b.zmin, b.zmax, b.rmax);
             if (all.rmax > 0.0) {
                 h = 2.0 * all.rmax * factor + pad;
                 // Keep the grid no larger than a few cells per disk, whatever their spread.
@@ -169,6 +154,11 @@ void PairSearch::find(const ParticleStore &p, double factor, double pad, const W
                 if (cell_of_[i] != none)
                     cell_items_[fill_[cell_of_[i]]++] = static_cast<std::uint32_t>(i);
         }
+        // Range r of the disks into part r. The thread works on vectors of its own (moved out
+        // and back): the vectors' ends, moved for every disk, would otherwise sit side by side
+        // in local_ and share a cache line between the threads, and two small scratch blocks
+        // could share one too (a line goes from core to core at every write: the search ran
+        // no faster on two threads than on one).
         each_range(nr, [&](std::size_t r) {
             const auto t0 = std::chrono::steady_clock::now();
             const std::size_t begin = first(r), end = first(r + 1);

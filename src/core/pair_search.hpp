@@ -7,6 +7,7 @@
 #include "core/particle_store.hpp"
 #include "core/work_split.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -34,6 +35,13 @@ private:
     // Per range of disks: the bounds of its active disks (a line each: written by its thread).
     struct alignas(64) Bounds {
         double xmin = 1e300, xmax = -1e300, zmin = 1e300, zmax = -1e300, rmax = 0.0;
+        void take(double x0, double x1, double z0, double z1, double r) {
+            xmin = std::min(xmin, x0);
+            xmax = std::max(xmax, x1);
+            zmin = std::min(zmin, z0);
+            zmax = std::max(zmax, z1);
+            rmax = std::max(rmax, r);
+        }
     };
     std::vector<Bounds> bounds_;
     // A range's scratch holds at least this many candidates: 8 KB, so that no two ranges'

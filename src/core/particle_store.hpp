@@ -5,9 +5,9 @@
 #pragma once
 
 #include "core/vectors.hpp"
+
 #include <cstddef>
 #include <cstdint>
-
 #include <vector>
 
 namespace mdem {

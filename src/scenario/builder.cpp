@@ -283,13 +283,13 @@ void drive_base_layer(const Scenario &s, World &w) {
 
 } // namespace
 
-std::vector<std::size_t> storage_order(const Assembly &a) {
+std::vector<std::size_t> band_order(const Assembly &a) {
     double rmax = 0.0;
     for (const double r : a.r)
         rmax = std::max(rmax, r);
     std::vector<std::size_t> order(a.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
-    if (a.size() < spatial_order_from || !(rmax > 0.0))
+    if (!(rmax > 0.0))
         return order;
     const double band = 2.1 * rmax;
     std::vector<long> band_of(a.size());
@@ -298,6 +298,14 @@ std::vector<std::size_t> storage_order(const Assembly &a) {
     std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
         return band_of[i] != band_of[j] ? band_of[i] < band_of[j] : a.x[i] < a.x[j];
     });
+    return order;
+}
+
+std::vector<std::size_t> storage_order(const Assembly &a) {
+    if (a.size() >= spatial_order_from)
+        return band_order(a);
+    std::vector<std::size_t> order(a.size());
+    std::iota(order.begin(), order.end(), std::size_t{0});
     return order;
 }
 

@@ -52,11 +52,13 @@ struct BuiltWorld {
 BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force = false,
                        const BuildProgress &progress = {});
 
+// The disks of `a` as indices into it, in bands of 2.1 r_max in z (counted from z = 0), left
+// to right in each (ties in their order in `a`): the order of a deposition.
+std::vector<std::size_t> band_order(const Assembly &a);
 // The order in which a world stores the disks of `a`, as indices into it: from
-// spatial_order_from disks, bands of 2.1 r_max in z (counted from z = 0), left to right in
-// each, the order of a deposition. Disks near in space are then near in memory; in a packing
-// stored in random order a step takes two to three times as long. Below that a packing fits
-// in the caches whatever its order, and the assembly's order is kept.
+// spatial_order_from disks band_order(a), so that disks near in space are near in memory (in
+// a packing stored in random order a step takes two to three times as long). Below that a
+// packing fits in the caches whatever its order, and the assembly's order is kept.
 std::vector<std::size_t> storage_order(const Assembly &a);
 inline constexpr std::size_t spatial_order_from = 4096;
 
