@@ -6,6 +6,8 @@
 #include "core/pair_search.hpp"
 #include "core/threads.hpp"
 #include "core/world.hpp"
+#include "io/checkpoint.hpp"
+#include "support/temp_dir.hpp"
 
 #include <gtest/gtest.h>
 
@@ -163,37 +165,132 @@ TEST(NeighbourList, CarriesTheHistoryOfSurvivingPairsAcrossARebuild) {
 // so each rebuild comes 157 steps after the last. The moving disk is alone, or stored
 // before or after 4999 at rest (apart, in open space): in the first thread's disks or in
 // the last one's.
+WorldDef open_space() {
+    WorldDef d;
+    d.dt = 1e-4;
+    d.gx = d.gz = 0.0;
+    d.skin = 0.025;
+    d.box.left = d.box.right = d.box.bottom = false;
+    return d;
+}
+
+// The world of the skin rule: a disk at 0.8 m/s, stored before or after `resting` disks at
+// rest (resting < 0: before), or alone.
+World skin_world(int resting) {
+    World w(open_space());
+    const auto add_resting = [&] {
+        for (int k = 0; k < std::abs(resting); ++k)
+            w.particles.add(0.5 * (k % 100), 5.0 + 0.5 * (k / 100), 0.1, 2000.0);
+    };
+    if (resting < 0)
+        w.particles.add(-5.0, 0.0, 0.1, 2000.0, 0.8, 0.0);
+    add_resting();
+    if (resting >= 0)
+        w.particles.add(-5.0, 0.0, 0.1, 2000.0, 0.8, 0.0);
+    return w;
+}
+
+// The steps, counted as w.steps() after them, among the next `steps` at which w rebuilds.
+std::vector<int> rebuild_steps(World &w, int steps) {
+    std::vector<int> at;
+    for (int k = 0; k < steps; ++k) {
+        const auto before = w.neighbours().rebuilds();
+        w.step();
+        if (w.neighbours().rebuilds() != before)
+            at.push_back(static_cast<int>(w.steps()));
+    }
+    return at;
+}
+
 TEST(NeighbourList, AWorldRebuildsOnceADiskHasMovedHalfTheSkinWhateverTheThreads) {
     for (const int resting : {0, 4999, -4999}) {
         for (const int threads : {1, 2, 3}) {
             set_thread_count(threads);
-            WorldDef d;
-            d.dt = 1e-4;
-            d.gx = d.gz = 0.0;
-            d.skin = 0.025;
-            d.box.left = d.box.right = d.box.bottom = false;
-            World w(d);
-            const auto add_resting = [&] {
-                for (int k = 0; k < std::abs(resting); ++k)
-                    w.particles.add(0.5 * (k % 100), 5.0 + 0.5 * (k / 100), 0.1, 2000.0);
-            };
-            if (resting < 0)
-                w.particles.add(-5.0, 0.0, 0.1, 2000.0, 0.8, 0.0);
-            add_resting();
-            if (resting >= 0)
-                w.particles.add(-5.0, 0.0, 0.1, 2000.0, 0.8, 0.0);
+            World w = skin_world(resting);
             w.initialise();
             ASSERT_EQ(w.neighbours().rebuilds(), 1U);
-            std::vector<int> at;
-            for (int step = 1; step <= 500; ++step) {
-                const auto before = w.neighbours().rebuilds();
-                w.step();
-                if (w.neighbours().rebuilds() != before)
-                    at.push_back(step);
-            }
+            const std::vector<int> at = rebuild_steps(w, 500);
             set_thread_count(0);
             EXPECT_EQ(at, (std::vector<int>{158, 315, 472})) << resting << " " << threads;
         }
+    }
+}
+
+// A state saved after 157 steps, its moving disk already past half the skin, restored into
+// a new world: that world's first step rebuilds, as the saved world's would have.
+TEST(NeighbourList, ARestoredWorldTestsEveryDiskAtItsFirstStep) {
+    mdem::testing::TempDir dir;
+    for (const int threads : {1, 2}) {
+        set_thread_count(threads);
+        World a = skin_world(4999);
+        a.initialise();
+        ASSERT_TRUE(rebuild_steps(a, 157).empty());
+        save_checkpoint(dir / "a.bin", a.state(), "", "test");
+        World b = skin_world(4999);
+        b.restore(load_checkpoint(dir / "a.bin", "test").world);
+        const std::vector<int> at = rebuild_steps(b, 343);
+        set_thread_count(0);
+        EXPECT_EQ(at, (std::vector<int>{158, 315, 472})) << threads;
+    }
+}
+
+// Positions written by hand between steps are tested at the next step. A disk moved by less
+// than half the skin does not make the list be rebuilt; moved 0.19 m more, into another (the
+// gap was 0.2 m, far beyond the skin), it touches it in that step.
+TEST(NeighbourList, DisksMovedByHandAreTestedAtTheNextStep) {
+    for (const int threads : {1, 2}) {
+        set_thread_count(threads);
+        World w(open_space());
+        for (int k = 0; k < 4999; ++k)
+            w.particles.add(0.5 * (k % 100), 5.0 + 0.5 * (k / 100), 0.1, 2000.0);
+        const std::size_t a = w.particles.add(-5.0, 0.0, 0.1, 2000.0);
+        const std::size_t b = w.particles.add(-4.6, 0.0, 0.1, 2000.0);
+        w.initialise();
+        EXPECT_TRUE(rebuild_steps(w, 10).empty());
+        w.particles.x[a] += 0.012; // less than half the skin
+        EXPECT_TRUE(rebuild_steps(w, 1).empty());
+        w.particles.x[a] += 0.19; // 0.198 m from b's centre: an overlap of 2 mm
+        EXPECT_EQ(rebuild_steps(w, 1), std::vector<int>{12});
+        EXPECT_EQ(w.contact_count(), 1U);
+        EXPECT_LT(w.particles.vx[a], 0.0); // pushed apart
+        EXPECT_GT(w.particles.vx[b], 0.0);
+        set_thread_count(0);
+    }
+}
+
+// The schedule's moves of the base are tested: a driven disk carried by the shaking base
+// (no other disk moves) makes the list be rebuilt at each step at which it begins more than
+// half the skin from its place at the last rebuild.
+TEST(NeighbourList, TheBaseMovedByTheScheduleIsTested) {
+    WorldDef d = open_space();
+    d.shaking.amplitude = 40.0;
+    d.shaking.frequency = 4.0;
+    d.shaking.start = 0.0;
+    d.shaking.duration = 0.5;
+    d.shaking.ramp_cycles = 0.5;
+    d.shaking_input = ShakingInput::base_layer;
+    for (const int threads : {1, 2}) {
+        set_thread_count(threads);
+        World w(d);
+        for (int k = 0; k < 4999; ++k)
+            w.particles.add(0.5 * (k % 100), 5.0 + 0.5 * (k / 100), 0.1, 2000.0);
+        const std::size_t a = w.particles.add(-5.0, 0.0, 0.1, 2000.0);
+        w.particles.drive(a);
+        w.initialise();
+        // The rule, from the base's displacement: step k begins at t = (k - 1) dt with the
+        // disk at -5 + u(t).
+        std::vector<int> expected;
+        double ref = -5.0;
+        for (int k = 1; k <= 5000; ++k) {
+            const double x = -5.0 + d.shaking.displacement(static_cast<double>(k - 1) * d.dt);
+            if ((x - ref) * (x - ref) > 0.25 * d.skin * d.skin) {
+                expected.push_back(k);
+                ref = x;
+            }
+        }
+        ASSERT_GT(expected.size(), 20U);
+        EXPECT_EQ(rebuild_steps(w, 5000), expected) << threads;
+        set_thread_count(0);
     }
 }
 
