@@ -116,6 +116,11 @@ public:
             more(k, 0U);
         }
     }
+    // The first pair whose first disk is i or after (i <= n): one read of the table, not a
+    // search of the pairs, whose lines the other threads write every step.
+    std::size_t first_pair_of(std::size_t i) const {
+        return first_start_[i];
+    }
     bool built_for(std::size_t n) const {
         return second_start_.size() == n + 1;
     }

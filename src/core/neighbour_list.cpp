@@ -27,6 +27,8 @@ bool NeighbourList::moved(const ParticleStore &p) const {
 }
 
 std::size_t NeighbourList::first_pair_of(std::size_t i) const {
+    if (incidence_.built_for(x_ref_.size()) && i <= x_ref_.size())
+        return incidence_.first_pair_of(i);
     return static_cast<std::size_t>(
         std::lower_bound(pairs_.begin(), pairs_.end(), i,
                          [](const PairContact &pc, std::size_t disk) { return pc.i < disk; }) -

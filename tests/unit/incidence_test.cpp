@@ -53,6 +53,15 @@ TEST(Incidence, ListsEachDisksPairsInOrderForAnyThreadCount) {
             [&](std::size_t k) { return pairs[k].second; });
         EXPECT_TRUE(inc.built_for(n));
         EXPECT_EQ(read_table(inc, n), expected) << threads << " threads";
+        // The first pair of each disk or after (disks without pairs among them, and n).
+        for (std::size_t i = 0; i <= n; ++i) {
+            const auto first =
+                std::lower_bound(pairs.begin(), pairs.end(), i,
+                                 [](const std::pair<std::uint32_t, std::uint32_t> &pr,
+                                    std::size_t d) { return pr.first < d; });
+            ASSERT_EQ(inc.first_pair_of(i), static_cast<std::size_t>(first - pairs.begin()))
+                << i << ", " << threads << " threads";
+        }
     }
     set_thread_count(0);
 }
