@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <numeric>
 #include <random>
@@ -293,9 +294,30 @@ std::vector<std::size_t> band_order(const Assembly &a) {
         return order;
     const double band = 2.1 * rmax;
     std::vector<long> band_of(a.size());
-    for (std::size_t i = 0; i < a.size(); ++i)
+    std::map<long, std::size_t> per_band;
+    double x0 = a.x.empty() ? 0.0 : a.x[0], x1 = x0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
         band_of[i] = static_cast<long>(std::floor(a.z[i] / band));
+        ++per_band[band_of[i]];
+        x0 = std::min(x0, a.x[i]);
+        x1 = std::max(x1, a.x[i]);
+    }
+    std::size_t widest = 0;
+    for (const auto &[b, count] : per_band)
+        widest = std::max(widest, count);
+    // Slabs of equal width in x, band by band in each, when a band would hold more than
+    // band_disks_max disks: so that each has about slab_band_disks.
+    std::vector<long> slab_of(a.size(), 0);
+    const std::size_t slabs = (widest + slab_band_disks - 1) / slab_band_disks;
+    const double w = (x1 - x0) / static_cast<double>(slabs);
+    if (widest > band_disks_max && w > 0.0) {
+        for (std::size_t i = 0; i < a.size(); ++i)
+            slab_of[i] = std::min(static_cast<long>(slabs) - 1,
+                                  static_cast<long>(std::floor((a.x[i] - x0) / w)));
+    }
     std::stable_sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) {
+        if (slab_of[i] != slab_of[j])
+            return slab_of[i] < slab_of[j];
         return band_of[i] != band_of[j] ? band_of[i] < band_of[j] : a.x[i] < a.x[j];
     });
     return order;

@@ -53,8 +53,16 @@ BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force = false,
                        const BuildProgress &progress = {});
 
 // The disks of `a` as indices into it, in bands of 2.1 r_max in z (counted from z = 0), left
-// to right in each (ties in their order in `a`): the order of a deposition.
+// to right in each (ties in their order in `a`): the order of a deposition. A band that would
+// hold more than band_disks_max disks (a strip kilometres long) is cut: the assembly is then
+// stored in slabs of equal width in x, left to right, band by band in each, with about
+// slab_band_disks disks a band. The pairs of a disk reach one band up, so a step's pass
+// keeps two bands of the disks' arrays in use: kept in the caches at 1e6 disks, it takes 7 %
+// less time a step than whole bands of 90000 disks; at 2e5 (bands of 18000) slabs took 1-2 %
+// longer (the seams between slabs break the pattern of the contact branches).
 std::vector<std::size_t> band_order(const Assembly &a);
+inline constexpr std::size_t band_disks_max = 32768;
+inline constexpr std::size_t slab_band_disks = 4096;
 // The order in which a world stores the disks of `a`, as indices into it: from
 // spatial_order_from disks band_order(a), so that disks near in space are near in memory (in
 // a packing stored in random order a step takes two to three times as long). Below that a

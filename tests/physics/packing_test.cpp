@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <numeric>
@@ -146,6 +147,48 @@ TEST(Packing, LargeAssembliesAreStoredInSpatialOrderUnderTheirIds) {
         EXPECT_EQ(back.x, a.x);
         EXPECT_EQ(back.z, a.z);
         EXPECT_EQ(back.omega, a.omega);
+    }
+}
+
+// A strip so long that a band would hold more than band_disks_max disks is stored in slabs
+// of equal width in x, left to right, band by band in each, about slab_band_disks disks a
+// band; up to band_disks_max disks a band, plain bands.
+TEST(Packing, AStripWhoseBandsWouldHoldTooManyDisksIsStoredInSlabs) {
+    for (const std::size_t cols : {band_disks_max, band_disks_max + 1, std::size_t{40000}}) {
+        Assembly a; // two rows (bands 0 and 1), each stored right to left
+        for (std::size_t row = 0; row < 2; ++row)
+            for (std::size_t c = cols; c-- > 0;)
+                a.add(0.1 + 0.2 * static_cast<double>(c), 0.1 + 0.2 * static_cast<double>(row),
+                      0.1);
+        const std::vector<std::size_t> order = band_order(a);
+        ASSERT_EQ(order.size(), 2 * cols);
+        std::vector<std::size_t> sorted = order;
+        std::sort(sorted.begin(), sorted.end());
+        for (std::size_t k = 0; k < sorted.size(); ++k)
+            ASSERT_EQ(sorted[k], k);
+        const std::size_t slabs =
+            cols > band_disks_max ? (cols + slab_band_disks - 1) / slab_band_disks : 1;
+        const double x0 = 0.1, w = 0.2 * static_cast<double>(cols - 1) / static_cast<double>(slabs);
+        const auto slab = [&](std::size_t i) {
+            return std::min(slabs - 1, static_cast<std::size_t>((a.x[i] - x0) / w));
+        };
+        const auto band = [&](std::size_t i) { return a.z[i] > 0.2 ? 1U : 0U; };
+        std::vector<std::size_t> per_slab(slabs, 0);
+        for (std::size_t k = 0; k < order.size(); ++k) {
+            const std::size_t i = order[k];
+            ++per_slab[slab(i)];
+            if (k == 0)
+                continue;
+            const std::size_t h = order[k - 1];
+            const bool next = slab(h) < slab(i) ||
+                              (slab(h) == slab(i) &&
+                               (band(h) < band(i) || (band(h) == band(i) && a.x[h] < a.x[i])));
+            ASSERT_TRUE(next) << cols << " disks a row, at " << k;
+        }
+        for (const std::size_t count : per_slab) // both bands of each slab
+            EXPECT_NEAR(static_cast<double>(count),
+                        2.0 * static_cast<double>(cols) / static_cast<double>(slabs), 2.0);
+        EXPECT_LE(cols / slabs, slabs > 1 ? slab_band_disks : band_disks_max);
     }
 }
 
