@@ -57,9 +57,9 @@ BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force = false,
 // hold more than band_disks_max disks (a strip kilometres long) is cut: the assembly is then
 // stored in slabs of equal width in x, left to right, band by band in each, with about
 // slab_band_disks disks a band. The pairs of a disk reach one band up, so a step's pass
-// keeps two bands of the disks' arrays in use: kept in the caches at 1e6 disks, it takes 7 %
-// less time a step than whole bands of 90000 disks; at 2e5 (bands of 18000) slabs took 1-2 %
-// longer (the seams between slabs break the pattern of the contact branches).
+// keeps two bands of the disks' arrays in use: kept in the caches, at 1e6 disks a step takes
+// 7-10 % less time than with whole bands of 90000 disks. At 2e5 (bands of 18000) slabs took
+// 1-2 % longer, so bands are not cut before they must be (bench/README.md).
 std::vector<std::size_t> band_order(const Assembly &a);
 inline constexpr std::size_t band_disks_max = 32768;
 inline constexpr std::size_t slab_band_disks = 4096;
