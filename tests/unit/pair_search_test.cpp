@@ -1,7 +1,8 @@
 // The cell-list pair search against the definition, checked pair by pair: every pair of
 // active disks, not both fixed, with |x_j - x_i| <= factor (r_i + r_j) + pad, sorted by
-// (i, j), i < j; the same list on any number of threads; and the neighbour list's merge,
-// which carries each surviving pair's tangential history across a rebuild.
+// (i, j), i < j; the same list on any number of threads; the neighbour list's merge, which
+// carries each surviving pair's tangential history across a rebuild; and its skin rule in a
+// world's steps (a disk's own motion, a restored state, disks moved by hand, the base).
 #include "core/neighbour_list.hpp"
 #include "core/pair_search.hpp"
 #include "core/threads.hpp"
