@@ -57,9 +57,10 @@ BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force = false,
 // hold more than band_disks_max disks (a strip kilometres long) is cut: the assembly is then
 // stored in slabs of equal width in x, left to right, band by band in each, with about
 // slab_band_disks disks a band. The pairs of a disk reach one band up, so a step's pass
-// keeps two bands of the disks' arrays in use: kept in the caches, at 1e6 disks a step takes
-// 7-10 % less time than with whole bands of 90000 disks. At 2e5 (bands of 18000) slabs took
-// 1-2 % longer, so bands are not cut before they must be (bench/README.md).
+// keeps two bands of the disks' arrays in use, and two bands of 110000 disks (the
+// benchmark's 1e6 strip) do not stay in the caches: in slabs, one thread steps it 1-2 %
+// faster after 500 steps, 7-10 % in the first 300 from rest. At 2e5 (bands of 18000) slabs
+// took 1-2 % longer, so bands are not cut before they must be (bench/README.md).
 std::vector<std::size_t> band_order(const Assembly &a);
 inline constexpr std::size_t band_disks_max = 32768;
 inline constexpr std::size_t slab_band_disks = 4096;
