@@ -116,8 +116,7 @@ public:
             more(k, 0U);
         }
     }
-    // The first pair whose first disk is i or after (i <= n): one read of the table, not a
-    // search of the pairs, whose lines the other threads write every step.
+    // The first pair whose first disk is i or after (i <= n).
     std::size_t first_pair_of(std::size_t i) const {
         return first_start_[i];
     }

@@ -26,8 +26,11 @@ bool NeighbourList::moved(const ParticleStore &p) const {
     return x_ref_.size() != p.size() || std::find(moved_.begin(), moved_.end(), 1) != moved_.end();
 }
 
+// From the incidence table when it is the list's (one read, not a search of the pairs,
+// whose lines the pair pass's threads write every step).
 std::size_t NeighbourList::first_pair_of(std::size_t i) const {
-    if (incidence_.built_for(x_ref_.size()) && i <= x_ref_.size())
+    const std::size_t n = x_ref_.size();
+    if (incidence_.built_for(n) && incidence_.first_pair_of(n) == pairs_.size() && i <= n)
         return incidence_.first_pair_of(i);
     return static_cast<std::size_t>(
         std::lower_bound(pairs_.begin(), pairs_.end(), i,

@@ -295,7 +295,7 @@ std::vector<std::size_t> band_order(const Assembly &a) {
     const double band = 2.1 * rmax;
     std::vector<long> band_of(a.size());
     std::map<long, std::size_t> per_band;
-    double x0 = a.x.empty() ? 0.0 : a.x[0], x1 = x0;
+    double x0 = a.x[0], x1 = x0; // not empty: rmax > 0
     for (std::size_t i = 0; i < a.size(); ++i) {
         band_of[i] = static_cast<long>(std::floor(a.z[i] / band));
         ++per_band[band_of[i]];

@@ -52,18 +52,18 @@ struct BuiltWorld {
 BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force = false,
                        const BuildProgress &progress = {});
 
+inline constexpr std::size_t band_disks_max = 32768;
+inline constexpr std::size_t slab_band_disks = 4096;
 // The disks of `a` as indices into it, in bands of 2.1 r_max in z (counted from z = 0), left
 // to right in each (ties in their order in `a`): the order of a deposition. A band that would
 // hold more than band_disks_max disks (a strip kilometres long) is cut: the assembly is then
 // stored in slabs of equal width in x, left to right, band by band in each, with about
-// slab_band_disks disks a band. The pairs of a disk reach one band up, so a step's pass
-// keeps two bands of the disks' arrays in use, and two bands of 110000 disks (the
-// benchmark's 1e6 strip) do not stay in the caches: in slabs, one thread steps it 1-2 %
-// faster after 500 steps, 7-10 % in the first 300 from rest. At 2e5 (bands of 18000) slabs
+// slab_band_disks disks a band. Almost all the pairs of a disk reach at most one band up,
+// so a step's pass keeps two bands of the disks' arrays in use, and two of 110000 disks (the
+// benchmark's 1e6 strip) do not stay in the caches: in slabs, one thread steps it about
+// 1-2 % faster after 500 steps, 7-10 % in the first 300 from rest. At 2e5 (bands of 18000) slabs
 // took 1-2 % longer, so bands are not cut before they must be (bench/README.md).
 std::vector<std::size_t> band_order(const Assembly &a);
-inline constexpr std::size_t band_disks_max = 32768;
-inline constexpr std::size_t slab_band_disks = 4096;
 // The order in which a world stores the disks of `a`, as indices into it: from
 // spatial_order_from disks band_order(a), so that disks near in space are near in memory (in
 // a packing stored in random order a step takes two to three times as long). Below that a

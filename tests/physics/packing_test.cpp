@@ -152,16 +152,19 @@ TEST(Packing, LargeAssembliesAreStoredInSpatialOrderUnderTheirIds) {
 
 // A strip so long that a band would hold more than band_disks_max disks is stored in slabs
 // of equal width in x, left to right, band by band in each, about slab_band_disks disks a
-// band; up to band_disks_max disks a band, plain bands.
+// band; up to band_disks_max disks in its fullest band, plain bands (however few the other
+// bands hold). Disks all at one x are never cut into slabs.
 TEST(Packing, AStripWhoseBandsWouldHoldTooManyDisksIsStoredInSlabs) {
     for (const std::size_t cols : {band_disks_max, band_disks_max + 1, std::size_t{40000}}) {
-        Assembly a; // two rows (bands 0 and 1), each stored right to left
-        for (std::size_t row = 0; row < 2; ++row)
+        // Two full rows (bands 0 and 1) and a sparse third (band 2), stored right to left.
+        Assembly a;
+        for (std::size_t row = 0; row < 3; ++row)
             for (std::size_t c = cols; c-- > 0;)
-                a.add(0.1 + 0.2 * static_cast<double>(c), 0.1 + 0.2 * static_cast<double>(row),
-                      0.1);
+                if (row < 2 || c % 400 == 0)
+                    a.add(0.1 + 0.2 * static_cast<double>(c), 0.1 + 0.2 * static_cast<double>(row),
+                          0.1);
         const std::vector<std::size_t> order = band_order(a);
-        ASSERT_EQ(order.size(), 2 * cols);
+        ASSERT_EQ(order.size(), a.size());
         std::vector<std::size_t> sorted = order;
         std::sort(sorted.begin(), sorted.end());
         for (std::size_t k = 0; k < sorted.size(); ++k)
@@ -172,11 +175,11 @@ TEST(Packing, AStripWhoseBandsWouldHoldTooManyDisksIsStoredInSlabs) {
         const auto slab = [&](std::size_t i) {
             return std::min(slabs - 1, static_cast<std::size_t>((a.x[i] - x0) / w));
         };
-        const auto band = [&](std::size_t i) { return a.z[i] > 0.2 ? 1U : 0U; };
-        std::vector<std::size_t> per_slab(slabs, 0);
+        const auto band = [&](std::size_t i) { return static_cast<int>(a.z[i] / 0.2); };
+        std::vector<std::size_t> full_rows(slabs, 0);
         for (std::size_t k = 0; k < order.size(); ++k) {
             const std::size_t i = order[k];
-            ++per_slab[slab(i)];
+            full_rows[slab(i)] += band(i) < 2 ? 1U : 0U;
             if (k == 0)
                 continue;
             const std::size_t h = order[k - 1];
@@ -185,11 +188,16 @@ TEST(Packing, AStripWhoseBandsWouldHoldTooManyDisksIsStoredInSlabs) {
                                (band(h) < band(i) || (band(h) == band(i) && a.x[h] < a.x[i])));
             ASSERT_TRUE(next) << cols << " disks a row, at " << k;
         }
-        for (const std::size_t count : per_slab) // both bands of each slab
+        for (const std::size_t count : full_rows)
             EXPECT_NEAR(static_cast<double>(count),
                         2.0 * static_cast<double>(cols) / static_cast<double>(slabs), 2.0);
-        EXPECT_LE(cols / slabs, slabs > 1 ? slab_band_disks : band_disks_max);
     }
+    Assembly column; // 40000 disks in one band, all at x = 1
+    for (std::size_t k = 0; k < 40000; ++k)
+        column.add(1.0, 0.1 + 1e-6 * static_cast<double>(k), 0.1);
+    const std::vector<std::size_t> order = band_order(column);
+    for (std::size_t k = 0; k < order.size(); ++k)
+        ASSERT_EQ(order[k], k); // ties keep the assembly's order
 }
 
 TEST(Cut, BanksKeepTheShareOfTheCliffUnderTheirSlope) {

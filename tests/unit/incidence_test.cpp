@@ -66,6 +66,23 @@ TEST(Incidence, ListsEachDisksPairsInOrderForAnyThreadCount) {
     set_thread_count(0);
 }
 
+// The first pair of each disk or after, where the first disks leave gaps, and for no pairs.
+TEST(Incidence, FindsTheFirstPairOfEachDisk) {
+    const std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs = {{5, 6}, {5, 7}, {8, 9}};
+    Incidence inc;
+    inc.build(
+        10, pairs.size(), [&](std::size_t k) { return pairs[k].first; },
+        [&](std::size_t k) { return pairs[k].second; });
+    const std::vector<std::size_t> first = {0, 0, 0, 0, 0, 0, 2, 2, 2, 3, 3};
+    for (std::size_t i = 0; i <= 10; ++i)
+        EXPECT_EQ(inc.first_pair_of(i), first[i]) << i;
+    Incidence none;
+    none.build(
+        10, 0, [&](std::size_t) { return 0U; }, [&](std::size_t) { return 1U; });
+    for (std::size_t i = 0; i <= 10; ++i)
+        EXPECT_EQ(none.first_pair_of(i), 0U) << i;
+}
+
 // The table is for lists sorted by first disk with first < second (the neighbour list, the
 // bonds): anything else is refused, on one thread and on several.
 TEST(Incidence, RefusesPairsOutOfOrderOrWithTheSecondDiskFirst) {

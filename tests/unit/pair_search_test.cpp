@@ -217,21 +217,24 @@ TEST(NeighbourList, AWorldRebuildsOnceADiskHasMovedHalfTheSkinWhateverTheThreads
     }
 }
 
-// A state saved after 157 steps, its moving disk already past half the skin, restored into
-// a new world: that world's first step rebuilds, as the saved world's would have.
-TEST(NeighbourList, ARestoredWorldTestsEveryDiskAtItsFirstStep) {
+// A state restored into a new world steps on as the saved world would have: saved after 100
+// steps, the list is first rebuilt at step 158; saved after 157, its disk already past half
+// the skin, at its first step, 158.
+TEST(NeighbourList, ARestoredWorldRebuildsWhenTheSavedOneWould) {
     mdem::testing::TempDir dir;
     for (const int threads : {1, 2}) {
-        set_thread_count(threads);
-        World a = skin_world(4999);
-        a.initialise();
-        ASSERT_TRUE(rebuild_steps(a, 157).empty());
-        save_checkpoint(dir / "a.bin", a.state(), "", "test");
-        World b = skin_world(4999);
-        b.restore(load_checkpoint(dir / "a.bin", "test").world);
-        const std::vector<int> at = rebuild_steps(b, 343);
-        set_thread_count(0);
-        EXPECT_EQ(at, (std::vector<int>{158, 315, 472})) << threads;
+        for (const int saved : {100, 157}) {
+            set_thread_count(threads);
+            World a = skin_world(4999);
+            a.initialise();
+            ASSERT_TRUE(rebuild_steps(a, saved).empty());
+            save_checkpoint(dir / "a.bin", a.state(), "", "test");
+            World b = skin_world(4999);
+            b.restore(load_checkpoint(dir / "a.bin", "test").world);
+            const std::vector<int> at = rebuild_steps(b, 500 - saved);
+            set_thread_count(0);
+            EXPECT_EQ(at, (std::vector<int>{158, 315, 472})) << threads << " " << saved;
+        }
     }
 }
 
