@@ -9,6 +9,7 @@
 
 #include "core/threads.hpp"
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -25,15 +26,29 @@ public:
     // second disk, the counts give each (disk, range) its place, and each range writes its
     // pairs there in increasing k. Ranges in order and k in order within each: every disk's
     // list comes out in increasing k, the same table for any number of threads.
+    //
+    // Each range of pairs has a range of disks (from its first pair's first disk) whose
+    // counts and places it alone writes; the few pairs whose second disk lies in another
+    // range (near a cut; in the neighbour list, the floor's grains stored last) it lists. In a
+    // list of near neighbours stored in spatial order a thread then reads almost nothing
+    // another has written (each such cache line crosses between the cores, up to a few
+    // hundred ns on some machines): with a count of every disk per range, read by every
+    // thread, the table took longer to build on two threads than on one.
+    //
+    // `cuts`, when given (ascending, from 0 to count), are the ranges of pairs, one per
+    // thread: those the caller's threads have just written, whose lines are in their caches.
     template <class First, class Second>
-    void build(std::size_t n, std::size_t count, First first, Second second) {
-        const int threads = parallel_worth(count) ? thread_count() : 1;
+    void build(std::size_t n, std::size_t count, First first, Second second,
+               const std::vector<std::size_t> *cuts = nullptr) {
+        const bool by_cuts =
+            cuts != nullptr && cuts->size() > 2 && cuts->front() == 0 && cuts->back() == count;
+        const int threads = !parallel_worth(count) ? 1
+                            : by_cuts              ? static_cast<int>(cuts->size() - 1)
+                                                   : thread_count();
         const auto nt = static_cast<std::size_t>(threads);
         first_start_.resize(n + 1);
         second_start_.assign(n + 1, 0);
         second_.resize(count);
-        const auto pairs_of = [&](std::size_t r) { return r * count / nt; };
-        const auto disks_of = [&](std::size_t r) { return r * n / nt; };
         if (threads == 1) {
             if (!fill_first_starts(n, count, 0, count, first, second))
                 fail();
@@ -46,50 +61,86 @@ public:
                 second_[fill_[second(k)]++] = static_cast<std::uint32_t>(k);
             return;
         }
+        const auto pairs_of = [&](std::size_t r) { return by_cuts ? (*cuts)[r] : r * count / nt; };
+        // Range r's disks: from the first disk of its first pair (read once every range is
+        // known to be in order) to the next range's.
+        const auto disks_of = [&](std::size_t r) {
+            const std::size_t k = pairs_of(r);
+            return r == 0 ? std::size_t{0} : k == count ? n : static_cast<std::size_t>(first(k));
+        };
         counts_.resize(nt);
+        spill_.resize(nt);
+        total_.resize(nt);
         ok_.assign(nt, 1);
         in_threads(threads, [&] {
             each_range(nt, [&](std::size_t r) {
                 ok_[r] = fill_first_starts(n, count, pairs_of(r), pairs_of(r + 1), first, second);
-                if (!ok_[r])
-                    return;
-                auto &c = counts_[r];
-                c.assign(n, 0);
-                for (std::size_t k = pairs_of(r); k < pairs_of(r + 1); ++k)
-                    ++c[second(k)];
             });
 #pragma omp barrier
             for (const std::uint8_t ok : ok_)
                 if (!ok)
                     return; // every thread, after the same barrier
+            // Each range counts its pairs per second disk among its own disks and lists the
+            // others (those of the next range's first disks; in the neighbour list, the
+            // floor's grains, stored last).
             each_range(nt, [&](std::size_t r) {
-                for (std::size_t i = disks_of(r); i < disks_of(r + 1); ++i) {
-                    std::uint32_t sum = 0;
-                    for (std::size_t q = 0; q < nt; ++q)
-                        sum += counts_[q][i];
-                    second_start_[i + 1] = sum;
+                const std::size_t d0 = disks_of(r), d1 = disks_of(r + 1);
+                auto &c = counts_[r];
+                auto &spill = spill_[r];
+                c.assign(d1 - d0, 0);
+                spill.clear();
+                for (std::size_t k = pairs_of(r); k < pairs_of(r + 1); ++k) {
+                    const std::size_t j = second(k);
+                    if (j >= d0 && j < d1)
+                        ++c[j - d0];
+                    else
+                        spill.push_back(
+                            {static_cast<std::uint32_t>(j), static_cast<std::uint32_t>(k)});
                 }
             });
 #pragma omp barrier
-#pragma omp single
-            for (std::size_t i = 1; i <= n; ++i)
-                second_start_[i] += second_start_[i - 1];
-            // The place of each range's first pair of disk i, in range order.
+            // The other ranges' pairs of this range's disks, then its totals.
             each_range(nt, [&](std::size_t r) {
-                for (std::size_t i = disks_of(r); i < disks_of(r + 1); ++i) {
-                    std::uint32_t at = second_start_[i];
-                    for (std::size_t q = 0; q < nt; ++q) {
-                        const std::uint32_t c = counts_[q][i];
-                        counts_[q][i] = at;
-                        at += c;
+                const std::size_t d0 = disks_of(r), d1 = disks_of(r + 1);
+                auto &c = counts_[r];
+                for (std::size_t q = 0; q < nt; ++q)
+                    if (q != r)
+                        for (const Spilt e : spill_[q])
+                            if (e.disk >= d0 && e.disk < d1)
+                                ++c[e.disk - d0];
+                std::uint32_t total = 0;
+                for (const std::uint32_t m : c)
+                    total += m;
+                total_[r] = total;
+            });
+#pragma omp barrier
+            // The starts of this range's disks (after the totals of the ranges before), then
+            // each disk's pairs from the ranges in order, k in order within each.
+            each_range(nt, [&](std::size_t r) {
+                const std::size_t d0 = disks_of(r), d1 = disks_of(r + 1);
+                auto &c = counts_[r];
+                std::uint32_t at = 0;
+                for (std::size_t q = 0; q < r; ++q)
+                    at += total_[q];
+                for (std::size_t i = d0; i < d1; ++i) {
+                    const std::uint32_t here = c[i - d0];
+                    c[i - d0] = at; // the place of the disk's next pair
+                    at += here;
+                    second_start_[i + 1] = at;
+                }
+                for (std::size_t q = 0; q < nt; ++q) {
+                    if (q != r) {
+                        for (const Spilt e : spill_[q])
+                            if (e.disk >= d0 && e.disk < d1)
+                                second_[c[e.disk - d0]++] = e.pair;
+                        continue;
+                    }
+                    for (std::size_t k = pairs_of(r); k < pairs_of(r + 1); ++k) {
+                        const std::size_t j = second(k);
+                        if (j >= d0 && j < d1)
+                            second_[c[j - d0]++] = static_cast<std::uint32_t>(k);
                     }
                 }
-            });
-#pragma omp barrier
-            each_range(nt, [&](std::size_t r) {
-                auto &c = counts_[r];
-                for (std::size_t k = pairs_of(r); k < pairs_of(r + 1); ++k)
-                    second_[c[second(k)]++] = static_cast<std::uint32_t>(k);
             });
         });
         for (const std::uint8_t ok : ok_)
@@ -128,8 +179,16 @@ private:
     std::vector<std::uint32_t> first_start_;  // disk i is first of pairs [first_start_[i], [i + 1])
     std::vector<std::uint32_t> second_start_; // disk i is second of second_[second_start_[i] ..]
     std::vector<std::uint32_t> second_;
-    std::vector<std::uint32_t> fill_;                // scratch of the serial build
-    std::vector<std::vector<std::uint32_t>> counts_; // per range of pairs, scratch of build
+    std::vector<std::uint32_t> fill_; // scratch of the serial build
+    // Scratch of the threaded build, per range: the count (then the place of the next pair) of
+    // each of its disks' pairs as second disk, the pairs it found whose second disk is
+    // another range's, and its disks' total.
+    struct Spilt {
+        std::uint32_t disk, pair;
+    };
+    std::vector<std::vector<std::uint32_t>> counts_;
+    std::vector<std::vector<Spilt>> spill_;
+    std::vector<std::uint32_t> total_;
 
     std::vector<std::uint8_t> ok_; // per range of pairs: its pairs were in order
 

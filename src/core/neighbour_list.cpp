@@ -86,7 +86,7 @@ void NeighbourList::rebuild(const ParticleStore &p, const WorkSplit *split) {
     // The old list is spent: its buffer, the next rebuild's output, is made as long as this
     // list now (at the first rebuild, in initialise, rather than in a step).
     resize_with_room(scratch_, pairs_.size());
-    build_incidence();
+    build_incidence(true);
 }
 
 } // namespace mdem

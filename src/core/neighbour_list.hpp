@@ -66,10 +66,11 @@ private:
     Incidence incidence_;
     std::uint64_t rebuilds_ = 0;
 
-    void build_incidence() {
+    // On the threads of the search's parts when `by_parts` (their pairs are in their caches).
+    void build_incidence(bool by_parts = false) {
         incidence_.build(
             x_ref_.size(), pairs_.size(), [&](std::size_t k) { return pairs_[k].i; },
-            [&](std::size_t k) { return pairs_[k].j; });
+            [&](std::size_t k) { return pairs_[k].j; }, by_parts ? &part_start_ : nullptr);
     }
 };
 

@@ -28,15 +28,11 @@ std::vector<std::vector<Entry>> read_table(const Incidence &inc, std::size_t n) 
     return out;
 }
 
-TEST(Incidence, ListsEachDisksPairsInOrderForAnyThreadCount) {
-    // 9000 disks, pairs (i, j > i) among near indices, sorted by (i, j), as the lists are.
-    const std::size_t n = 9000;
-    std::mt19937 rng(7);
-    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
-    for (std::uint32_t i = 0; i < n; ++i)
-        for (std::uint32_t d = 1; d < 40 && i + d < n; ++d)
-            if (rng() % 13 == 0)
-                pairs.emplace_back(i, i + d);
+using Pairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
+
+// The table of `pairs` (sorted by (i, j), i < j < n) on 1, 2, 3 and 5 threads against its
+// definition, and each disk's first pair against a search of the list.
+void expect_table(std::size_t n, const Pairs &pairs) {
     ASSERT_GT(pairs.size(), 4096U); // enough for the threaded build
     std::vector<std::vector<Entry>> expected(n);
     for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -64,6 +60,44 @@ TEST(Incidence, ListsEachDisksPairsInOrderForAnyThreadCount) {
         }
     }
     set_thread_count(0);
+}
+
+TEST(Incidence, ListsEachDisksPairsInOrderForAnyThreadCount) {
+    // 9000 disks, pairs (i, j > i) among near indices, sorted by (i, j), as the lists are.
+    const std::size_t n = 9000;
+    std::mt19937 rng(7);
+    Pairs pairs;
+    for (std::uint32_t i = 0; i < n; ++i)
+        for (std::uint32_t d = 1; d < 40 && i + d < n; ++d)
+            if (rng() % 13 == 0)
+                pairs.emplace_back(i, i + d);
+    expect_table(n, pairs);
+}
+
+// Second disks far from the first, in other threads' ranges of disks: the floor's grains,
+// stored after the soil, touched from every range; a few pairs across the whole list; and a
+// stretch of disks that are no pair's first, so that a range of pairs may hold none of them.
+TEST(Incidence, ListsPairsWhoseSecondDisksLieInOtherRangesForAnyThreadCount) {
+    const std::size_t n = 9000, soil = 8000;
+    std::mt19937 rng(11);
+    Pairs pairs;
+    for (std::uint32_t i = 0; i < soil; ++i) {
+        if (i >= 3000 && i < 3500)
+            continue; // no pairs of their own
+        std::vector<std::uint32_t> js;
+        for (std::uint32_t d = 1; d < 30; ++d)
+            if (rng() % 11 == 0)
+                js.push_back(i + d);
+        if (i % 7 == 0)
+            js.push_back(static_cast<std::uint32_t>(soil + rng() % (n - soil))); // a grain
+        if (i % 97 == 0)
+            js.push_back(static_cast<std::uint32_t>(i + 1 + rng() % (n - i - 1))); // anywhere
+        std::sort(js.begin(), js.end());
+        js.erase(std::unique(js.begin(), js.end()), js.end());
+        for (const std::uint32_t j : js)
+            pairs.emplace_back(i, j);
+    }
+    expect_table(n, pairs);
 }
 
 // The first pair of each disk or after, where the first disks leave gaps, and for no pairs.
