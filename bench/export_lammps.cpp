@@ -38,6 +38,7 @@
 //     unbonded LAMMPS granular, the closest it runs here.
 #include "packing.hpp"
 
+#include "core/threads.hpp"
 #include "io/assembly_csv.hpp"
 #include "io/atomic_file.hpp"
 #include "mdem/version.hpp"
@@ -306,6 +307,34 @@ int roundtrip(const std::vector<int> &cores) {
     return 0;
 }
 
+// What a step's threads cost when they do nothing: the pass's OpenMP region (its start and
+// its end) with the two barriers of a pass in it, on the step's threads (OMP_NUM_THREADS),
+// per step. A two-thread step can be no faster than half the one-thread step plus this.
+int sync_cost() {
+    constexpr int steps = 20000, rounds = 7;
+    const int threads = thread_count();
+    std::vector<double> us;
+    for (int round = 0; round < rounds; ++round) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int k = 0; k < steps; ++k)
+            in_threads(threads, [] {
+#pragma omp barrier
+#pragma omp barrier
+            });
+        const std::chrono::duration<double, std::micro> took =
+            std::chrono::steady_clock::now() - t0;
+        us.push_back(took.count() / steps);
+    }
+    std::sort(us.begin(), us.end());
+    nlohmann::ordered_json j;
+    j["threads"] = threads;
+    j["sync_us_per_step"] = us[rounds / 2];
+    j["min_us"] = us.front();
+    j["max_us"] = us.back();
+    std::cout << j.dump() << "\n";
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
@@ -335,6 +364,8 @@ int main(int argc, char **argv) {
         ->expected(2)
         ->delimiter(',')
         ->check(CLI::NonNegativeNumber);
+    auto *sy = cli.add_subcommand(
+        "sync", "Time a step's thread synchronisation without work (a region and two barriers)");
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError &e) {
@@ -350,6 +381,8 @@ int main(int argc, char **argv) {
             }
             return roundtrip(cores);
         }
+        if (sy->parsed())
+            return sync_cost();
         return time_steps(disks, kind, steps, profile, after);
     } catch (const std::exception &e) {
         std::cerr << "mdem_bench_case: error: " << e.what() << "\n";

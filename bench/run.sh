@@ -55,11 +55,15 @@ if [ "$cores" -gt 1 ]; then
     # A cache line's round trip between cores 0 and 1 before and after: what each line that
     # crosses between two threads costs, which on a virtual machine moves with where the
     # host puts its cores (bench/README.md).
+    # And what the step's threads cost with no work (`mdem_bench_case sync`): the floor of
+    # a step on all cores above half a one-thread step.
     before=$("$tool" roundtrip)
+    sync=$(OMP_NUM_THREADS="$cores" "$tool" sync)
     "$bench" --benchmark_filter="/disks:($sizes)/nthreads:$cores/" "${common[@]}" \
         --benchmark_out="$results/step_allcores.json"
     after=$("$tool" roundtrip)
-    printf '{"before": %s, "after": %s}\n' "$before" "$after" > "$results/step_roundtrip.json"
+    printf '{"before": %s, "after": %s, "sync": %s}\n' "$before" "$after" "$sync" \
+        > "$results/step_roundtrip.json"
 fi
 
 # What two busy cores can give on this machine: the one-thread 1e5 unbonded step on `core`,
@@ -182,6 +186,11 @@ if os.path.exists(rt_path):
              f"{rt['before']['roundtrip_ns']:.0f} ns before the all-core runs, {rt['after']['roundtrip_ns']:.0f} ns after;")
     L.append("  two threads scale to 1.8x and more at 2e4 when it is near 100 ns, and to 1.6-1.7x near 400 ns")
     L.append("  (bench/README.md, \"Where two threads lose at 2e4\")")
+    if "sync" in rt:
+        sy = rt["sync"]
+        L.append(f"- the step's synchronisation on {sy['threads']} threads with no work (`mdem_bench_case sync`: the")
+        L.append(f"  pass's region and its two barriers): {sy['sync_us_per_step']:.2f} us a step, which a step on all cores")
+        L.append("  spends above its share of the work")
 L.append("")
 L.append("| disks | step | threads | particle-steps/s (median) | ns/particle-step | cv | CPU/wall | bytes/disk | contacts/disk | bonds/disk | rebuilds/1000 steps | breaks/step |")
 L.append("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
