@@ -8,6 +8,7 @@
 #pragma once
 
 #include "core/threads.hpp"
+#include "core/vectors.hpp"
 
 #include <algorithm>
 #include <cstddef>
@@ -22,35 +23,37 @@ class Incidence {
 public:
     // Builds the table for n disks from `count` pairs whose disks are first(k) < second(k),
     // sorted by first(k). The runs of first disks are found by ranges of the pairs. The
-    // second disks: the pairs are cut into one range per thread; each counts its pairs per
-    // second disk, the counts give each (disk, range) its place, and each range writes its
-    // pairs there in increasing k. Ranges in order and k in order within each: every disk's
-    // list comes out in increasing k, the same table for any number of threads.
+    // second disks: the pairs are cut into one range per thread, and each range of pairs
+    // has a range of disks, from the first disk of its first pair to the next range's. Each
+    // range counts its pairs per second disk among its own disks and lists the others for
+    // the later ranges they fall in (near a cut; in the neighbour list, the floor's grains,
+    // stored last); then it adds the pairs listed for its disks by the earlier ranges,
+    // finds its disks' places after the totals of the ranges before it, and writes each of
+    // its disks' pairs there: those of the earlier ranges in range order, then its own, k in
+    // order within each. Every disk's list comes out in increasing k, the same table for any
+    // number of threads.
     //
-    // Each range of pairs has a range of disks (from its first pair's first disk) whose
-    // counts and places it alone writes; the few pairs whose second disk lies in another
-    // range (near a cut; in the neighbour list, the floor's grains stored last) it lists. In a
-    // list of near neighbours stored in spatial order a thread then reads almost nothing
-    // another has written (each such cache line crosses between the cores, up to a few
-    // hundred ns on some machines): with a count of every disk per range, read by every
-    // thread, the table took longer to build on two threads than on one.
+    // In a list of near neighbours stored in spatial order a thread so reads almost nothing
+    // that another has written (each such cache line crosses between the cores, a few
+    // hundred ns on some machines). With a count of every disk for each range, read by every
+    // thread, two threads took 150-185 us for the 2e4 benchmark's list, one 126-131.
     //
-    // `cuts`, when given (ascending, from 0 to count), are the ranges of pairs, one per
-    // thread: those the caller's threads have just written, whose lines are in their caches.
+    // `cuts`, when given (non-decreasing, from 0 to count; else equal ranges), are the
+    // ranges of pairs, one per thread: those the caller's threads have just written.
     template <class First, class Second>
     void build(std::size_t n, std::size_t count, First first, Second second,
                const std::vector<std::size_t> *cuts = nullptr) {
-        const bool by_cuts =
-            cuts != nullptr && cuts->size() > 2 && cuts->front() == 0 && cuts->back() == count;
+        const bool by_cuts = cuts != nullptr && cuts->size() > 2 && cuts->front() == 0 &&
+                             cuts->back() == count && std::is_sorted(cuts->begin(), cuts->end());
         const int threads = !parallel_worth(count) ? 1
                             : by_cuts              ? static_cast<int>(cuts->size() - 1)
                                                    : thread_count();
-        const auto nt = static_cast<std::size_t>(threads);
+        const auto nt = static_cast<std::size_t>(threads); // ranges, on at most as many threads
         first_start_.resize(n + 1);
         second_start_.assign(n + 1, 0);
         second_.resize(count);
         if (threads == 1) {
-            if (!fill_first_starts(n, count, 0, count, first, second))
+            if (!fill_first_starts(n, count, 0, count, true, first, second))
                 fail();
             for (std::size_t k = 0; k < count; ++k)
                 ++second_start_[second(k) + 1];
@@ -68,78 +71,75 @@ public:
             const std::size_t k = pairs_of(r);
             return r == 0 ? std::size_t{0} : k == count ? n : static_cast<std::size_t>(first(k));
         };
-        counts_.resize(nt);
-        spill_.resize(nt);
-        total_.resize(nt);
+        scratch_.resize(nt);
         ok_.assign(nt, 1);
-        in_threads(threads, [&] {
+        in_threads(std::min(threads, thread_count()), [&] {
             each_range(nt, [&](std::size_t r) {
-                ok_[r] = fill_first_starts(n, count, pairs_of(r), pairs_of(r + 1), first, second);
+                ok_[r] = fill_first_starts(n, count, pairs_of(r), pairs_of(r + 1), r + 1 == nt,
+                                           first, second);
             });
 #pragma omp barrier
             for (const std::uint8_t ok : ok_)
                 if (!ok)
                     return; // every thread, after the same barrier
-            // Each range counts its pairs per second disk among its own disks and lists the
-            // others (those of the next range's first disks; in the neighbour list, the
-            // floor's grains, stored last).
             each_range(nt, [&](std::size_t r) {
+                const std::size_t k0 = pairs_of(r), k1 = pairs_of(r + 1);
                 const std::size_t d0 = disks_of(r), d1 = disks_of(r + 1);
-                auto &c = counts_[r];
-                auto &spill = spill_[r];
-                c.assign(d1 - d0, 0);
-                spill.clear();
-                for (std::size_t k = pairs_of(r); k < pairs_of(r + 1); ++k) {
+                Scratch &own = scratch_[r];
+                resize_with_room(own.counts, d1 - d0);
+                std::fill(own.counts.begin(), own.counts.end(), 0U);
+                own.spill.clear();
+                std::uint32_t *c = own.counts.data();
+                for (std::size_t k = k0; k < k1; ++k) {
                     const std::size_t j = second(k);
-                    if (j >= d0 && j < d1)
+                    if (j < d1) // and j >= d0: j > first(k) >= d0
                         ++c[j - d0];
                     else
-                        spill.push_back(
+                        own.spill.push_back(
                             {static_cast<std::uint32_t>(j), static_cast<std::uint32_t>(k)});
                 }
             });
 #pragma omp barrier
-            // The other ranges' pairs of this range's disks, then its totals.
+            // The earlier ranges' pairs of this range's disks, then its total.
             each_range(nt, [&](std::size_t r) {
                 const std::size_t d0 = disks_of(r), d1 = disks_of(r + 1);
-                auto &c = counts_[r];
-                for (std::size_t q = 0; q < nt; ++q)
-                    if (q != r)
-                        for (const Spilt e : spill_[q])
-                            if (e.disk >= d0 && e.disk < d1)
-                                ++c[e.disk - d0];
+                Scratch &own = scratch_[r];
+                std::uint32_t *c = own.counts.data();
+                for (std::size_t q = 0; q < r; ++q)
+                    for (const Spilt e : scratch_[q].spill)
+                        if (e.disk >= d0 && e.disk < d1)
+                            ++c[e.disk - d0];
                 std::uint32_t total = 0;
-                for (const std::uint32_t m : c)
-                    total += m;
-                total_[r] = total;
+                for (std::size_t i = 0; i < d1 - d0; ++i)
+                    total += c[i];
+                own.total = total;
             });
 #pragma omp barrier
-            // The starts of this range's disks (after the totals of the ranges before), then
-            // each disk's pairs from the ranges in order, k in order within each.
+            // The places of this range's disks, after the totals of the ranges before, then
+            // each disk's pairs: the earlier ranges' in range order, then its own.
             each_range(nt, [&](std::size_t r) {
+                const std::size_t k0 = pairs_of(r), k1 = pairs_of(r + 1);
                 const std::size_t d0 = disks_of(r), d1 = disks_of(r + 1);
-                auto &c = counts_[r];
+                std::uint32_t *c = scratch_[r].counts.data();
+                std::uint32_t *starts = second_start_.data();
+                std::uint32_t *out = second_.data();
                 std::uint32_t at = 0;
                 for (std::size_t q = 0; q < r; ++q)
-                    at += total_[q];
+                    at += scratch_[q].total;
                 for (std::size_t i = d0; i < d1; ++i) {
                     const std::uint32_t here = c[i - d0];
                     c[i - d0] = at; // the place of the disk's next pair
                     at += here;
-                    second_start_[i + 1] = at;
+                    starts[i + 1] = at;
                 }
-                for (std::size_t q = 0; q < nt; ++q) {
-                    if (q != r) {
-                        for (const Spilt e : spill_[q])
-                            if (e.disk >= d0 && e.disk < d1)
-                                second_[c[e.disk - d0]++] = e.pair;
-                        continue;
-                    }
-                    for (std::size_t k = pairs_of(r); k < pairs_of(r + 1); ++k) {
-                        const std::size_t j = second(k);
-                        if (j >= d0 && j < d1)
-                            second_[c[j - d0]++] = static_cast<std::uint32_t>(k);
-                    }
+                for (std::size_t q = 0; q < r; ++q)
+                    for (const Spilt e : scratch_[q].spill)
+                        if (e.disk >= d0 && e.disk < d1)
+                            out[c[e.disk - d0]++] = e.pair;
+                for (std::size_t k = k0; k < k1; ++k) {
+                    const std::size_t j = second(k);
+                    if (j < d1)
+                        out[c[j - d0]++] = static_cast<std::uint32_t>(k);
                 }
             });
         });
@@ -180,15 +180,18 @@ private:
     std::vector<std::uint32_t> second_start_; // disk i is second of second_[second_start_[i] ..]
     std::vector<std::uint32_t> second_;
     std::vector<std::uint32_t> fill_; // scratch of the serial build
-    // Scratch of the threaded build, per range: the count (then the place of the next pair) of
-    // each of its disks' pairs as second disk, the pairs it found whose second disk is
-    // another range's, and its disks' total.
+    // Scratch of the threaded build, per range (a line of its own for its thread's writes):
+    // the count, then the place of the next pair, of each of its disks' pairs as second disk;
+    // its pairs whose second disk is a later range's; its disks' total.
     struct Spilt {
         std::uint32_t disk, pair;
     };
-    std::vector<std::vector<std::uint32_t>> counts_;
-    std::vector<std::vector<Spilt>> spill_;
-    std::vector<std::uint32_t> total_;
+    struct alignas(64) Scratch {
+        std::vector<std::uint32_t> counts;
+        std::vector<Spilt> spill;
+        std::uint32_t total = 0;
+    };
+    std::vector<Scratch> scratch_;
 
     std::vector<std::uint8_t> ok_; // per range of pairs: its pairs were in order
 
@@ -198,12 +201,13 @@ private:
                                "order of first disks");
     }
     // first_start_[d] for the disks d whose run begins at a pair of [a, b) (the run of the
-    // first pair's disk and those of any disks without pairs before it), and for the disks
-    // after the last pair's when b = count. False, with nothing written past the first bad
-    // pair, when a pair of [a, b) is not first < second < n in order of first disks.
+    // first pair's disk and those of any disks without pairs before it), and, for the last
+    // range (b = count), for the disks after the last pair's. False, with nothing written
+    // past the first bad pair, when a pair of [a, b) is not first < second < n in order of
+    // first disks.
     template <class First, class Second>
     bool fill_first_starts(std::size_t n, std::size_t count, std::size_t a, std::size_t b,
-                           First first, Second second) {
+                           bool last, First first, Second second) {
         for (std::size_t k = a; k < b; ++k) {
             if (!(first(k) < second(k) && second(k) < n && (k == 0 || first(k - 1) <= first(k))))
                 return false;
@@ -211,7 +215,7 @@ private:
             for (std::size_t d = from; d <= static_cast<std::size_t>(first(k)); ++d)
                 first_start_[d] = static_cast<std::uint32_t>(k);
         }
-        if (b == count)
+        if (last)
             for (std::size_t d = count == 0 ? 0 : static_cast<std::size_t>(first(count - 1)) + 1;
                  d <= n; ++d)
                 first_start_[d] = static_cast<std::uint32_t>(count);

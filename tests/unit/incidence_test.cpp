@@ -31,8 +31,10 @@ std::vector<std::vector<Entry>> read_table(const Incidence &inc, std::size_t n) 
 using Pairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
 
 // The table of `pairs` (sorted by (i, j), i < j < n) on 1, 2, 3 and 5 threads against its
-// definition, and each disk's first pair against a search of the list.
-void expect_table(std::size_t n, const Pairs &pairs) {
+// definition, and each disk's first pair against a search of the list; with `cuts`, built
+// on those ranges of pairs (on as many threads as there are, or fewer).
+void expect_table(std::size_t n, const Pairs &pairs,
+                  const std::vector<std::size_t> *cuts = nullptr) {
     ASSERT_GT(pairs.size(), 4096U); // enough for the threaded build
     std::vector<std::vector<Entry>> expected(n);
     for (std::size_t k = 0; k < pairs.size(); ++k) {
@@ -46,7 +48,7 @@ void expect_table(std::size_t n, const Pairs &pairs) {
         Incidence inc;
         inc.build(
             n, pairs.size(), [&](std::size_t k) { return pairs[k].first; },
-            [&](std::size_t k) { return pairs[k].second; });
+            [&](std::size_t k) { return pairs[k].second; }, cuts);
         EXPECT_TRUE(inc.built_for(n));
         EXPECT_EQ(read_table(inc, n), expected) << threads << " threads";
         // The first pair of each disk or after (disks without pairs among them, and n).
@@ -98,6 +100,23 @@ TEST(Incidence, ListsPairsWhoseSecondDisksLieInOtherRangesForAnyThreadCount) {
             pairs.emplace_back(i, j);
     }
     expect_table(n, pairs);
+    // Given ranges of pairs: empty ones first, between and last (the neighbour list's parts
+    // when a thread's disks are only the floor's grains, which have no pairs of their own),
+    // one cut inside a disk's run, and more ranges than threads.
+    const std::size_t m = pairs.size();
+    std::size_t inside = m / 3;
+    while (pairs[inside - 1].first != pairs[inside].first)
+        ++inside;
+    const std::vector<std::vector<std::size_t>> cuts = {
+        {0, 0, m / 4, m / 4, m, m},
+        {0, m / 2, m, m, m},
+        {0, inside, m},
+        {0, m / 7, 2 * m / 7, 3 * m / 7, 4 * m / 7, 5 * m / 7, 6 * m / 7, m - 1, m},
+        {0, m / 2, m / 3, m}, // not in order: refused, equal ranges instead
+        {0, m / 2, m + 5},    // not ending at the count: likewise
+    };
+    for (const auto &c : cuts)
+        expect_table(n, pairs, &c);
 }
 
 // The first pair of each disk or after, where the first disks leave gaps, and for no pairs.
@@ -125,7 +144,7 @@ TEST(Incidence, RefusesPairsOutOfOrderOrWithTheSecondDiskFirst) {
     for (std::uint32_t i = 0; i + 3 < n; ++i)
         sorted.emplace_back(i, i + 3);
     for (const std::size_t count : {std::size_t{100}, sorted.size()}) { // one thread, threaded
-        for (int fault = 0; fault < 3; ++fault) {
+        for (int fault = 0; fault < 4; ++fault) {
             auto pairs = sorted;
             pairs.resize(count);
             const std::size_t at = count / 2;
@@ -133,14 +152,19 @@ TEST(Incidence, RefusesPairsOutOfOrderOrWithTheSecondDiskFirst) {
                 std::swap(pairs[at].first, pairs[at].second); // second below first
             else if (fault == 1)
                 std::swap(pairs[at], pairs[at + 1]); // out of order
+            else if (fault == 3)
+                std::swap(pairs[at - 1], pairs[at]); // out of order across the cut at `at`
             else
                 pairs[at].second = static_cast<std::uint32_t>(n); // no such disk
-            for (int threads : {1, 2}) {
-                set_thread_count(threads);
+            // On one thread, two, and three given ranges (the last one holds the fault).
+            const std::vector<std::size_t> cuts = {0, at / 2, at, count};
+            for (int threads : {1, 2, 3}) {
+                set_thread_count(std::min(threads, 2));
                 Incidence inc;
                 EXPECT_THROW(inc.build(
                                  n, pairs.size(), [&](std::size_t k) { return pairs[k].first; },
-                                 [&](std::size_t k) { return pairs[k].second; }),
+                                 [&](std::size_t k) { return pairs[k].second; },
+                                 threads == 3 ? &cuts : nullptr),
                              std::logic_error)
                     << count << " pairs, fault " << fault << ", " << threads << " threads";
                 EXPECT_FALSE(inc.built_for(n)); // nothing half-built is taken for a table
