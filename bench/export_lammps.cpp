@@ -258,6 +258,16 @@ void pin_to(int core) {
         throw std::runtime_error("cannot run a thread on core " + std::to_string(core));
 }
 
+// Prints j with the median, the least and the most of the rounds' values under the keys.
+void print_spread(nlohmann::ordered_json j, std::vector<double> values, const char *median,
+                  const char *least, const char *most) {
+    std::sort(values.begin(), values.end());
+    j[median] = values[values.size() / 2];
+    j[least] = values.front();
+    j[most] = values.back();
+    std::cout << j.dump() << "\n";
+}
+
 int roundtrip(const std::vector<int> &cores) {
     constexpr int trips = 200000, rounds = 7;
     alignas(64) std::atomic<int> turn{0};
@@ -297,13 +307,9 @@ int roundtrip(const std::vector<int> &cores) {
         other.join();
         ns.push_back(std::chrono::duration<double, std::nano>(t1 - t0).count() / trips);
     }
-    std::sort(ns.begin(), ns.end());
     nlohmann::ordered_json j;
     j["cores"] = cores;
-    j["roundtrip_ns"] = ns[rounds / 2];
-    j["min_ns"] = ns.front();
-    j["max_ns"] = ns.back();
-    std::cout << j.dump() << "\n";
+    print_spread(j, ns, "roundtrip_ns", "min_ns", "max_ns");
     return 0;
 }
 
@@ -325,13 +331,9 @@ int sync_cost() {
             std::chrono::steady_clock::now() - t0;
         us.push_back(took.count() / steps);
     }
-    std::sort(us.begin(), us.end());
     nlohmann::ordered_json j;
     j["threads"] = threads;
-    j["sync_us_per_step"] = us[rounds / 2];
-    j["min_us"] = us.front();
-    j["max_us"] = us.back();
-    std::cout << j.dump() << "\n";
+    print_spread(j, us, "sync_us_per_step", "min_us", "max_us");
     return 0;
 }
 

@@ -105,10 +105,7 @@ public:
                 const std::size_t d0 = disks_of(r), d1 = disks_of(r + 1);
                 Scratch &own = scratch_[r];
                 std::uint32_t *c = own.counts.data();
-                for (std::size_t q = 0; q < r; ++q)
-                    for (const Spilt e : scratch_[q].spill)
-                        if (e.disk >= d0 && e.disk < d1)
-                            ++c[e.disk - d0];
+                listed_for(r, d0, d1, [&](Spilt e) { ++c[e.disk - d0]; });
                 std::uint32_t total = 0;
                 for (std::size_t i = 0; i < d1 - d0; ++i)
                     total += c[i];
@@ -132,10 +129,7 @@ public:
                     at += here;
                     starts[i + 1] = at;
                 }
-                for (std::size_t q = 0; q < r; ++q)
-                    for (const Spilt e : scratch_[q].spill)
-                        if (e.disk >= d0 && e.disk < d1)
-                            out[c[e.disk - d0]++] = e.pair;
+                listed_for(r, d0, d1, [&](Spilt e) { out[c[e.disk - d0]++] = e.pair; });
                 for (std::size_t k = k0; k < k1; ++k) {
                     const std::size_t j = second(k);
                     if (j < d1)
@@ -192,6 +186,14 @@ private:
         std::uint32_t total = 0;
     };
     std::vector<Scratch> scratch_;
+    // f(e) for each pair e that the ranges before r listed for the disks [d0, d1), in range
+    // order, k in order within each.
+    template <class F> void listed_for(std::size_t r, std::size_t d0, std::size_t d1, F &&f) const {
+        for (std::size_t q = 0; q < r; ++q)
+            for (const Spilt e : scratch_[q].spill)
+                if (e.disk >= d0 && e.disk < d1)
+                    f(e);
+    }
 
     std::vector<std::uint8_t> ok_; // per range of pairs: its pairs were in order
 
