@@ -19,3 +19,9 @@ add_executable(mdem_bench_case export_lammps.cpp)
 target_link_libraries(mdem_bench_case PRIVATE mdem_bench_packing CLI11::CLI11 nlohmann_json::nlohmann_json
                       Threads::Threads mdem_warnings)
 target_include_directories(mdem_bench_case PRIVATE ${CMAKE_BINARY_DIR}/generated)
+
+if(MDEM_BUILD_TESTS)
+  add_test(NAME bench.case_options
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/case_test.sh $<TARGET_FILE:mdem_bench_case>
+                   ${PROJECT_SOURCE_DIR})
+endif()

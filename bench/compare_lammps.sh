@@ -19,7 +19,10 @@
 # Usage: bench/compare_lammps.sh [BUILD_DIR]        (default build/release)
 # Environment: ROUNDS (default 3), MDEM_BENCH_CORE (default 1), MDEM_BENCH_RESULTS (default
 # bench/results), LAMMPS_CASES ("N:steps ...",
-# default "20000:2000 200000:500").
+# default "20000:2000 200000:500"). MDEM_BENCH_PACKING=FILE compares on that packing instead
+# (an assembly CSV, as `mdem pack` writes it; MDEM_BENCH_PACKING_WIDTH its box width, default
+# its rightmost disk edge; MDEM_BENCH_PACKING_STEPS, default 2000): one case; give it its own
+# MDEM_BENCH_RESULTS to keep the benchmark's tables.
 set -euo pipefail
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -99,12 +102,21 @@ print(json.dumps({"code": "lammps", "kind": "unbonded", "disks": n, "processes":
 PY
 }
 
+packing_file="${MDEM_BENCH_PACKING:-}"
+[ -n "$packing_file" ] && cases="file:${MDEM_BENCH_PACKING_STEPS:-2000}"
 for c in $cases; do
-    n="${c%%:*}"
     steps="${c##*:}"
-    dir="$work/$n"
-    echo "== $n disks, $steps steps: preparing the packing and the LAMMPS case"
-    "$tool" prepare --disks "$n" --out "$dir" > "$dir.case.json"
+    if [ -n "$packing_file" ]; then
+        sel=(--packing "$packing_file")
+        [ -n "${MDEM_BENCH_PACKING_WIDTH:-}" ] && sel+=(--width "$MDEM_BENCH_PACKING_WIDTH")
+        dir="$work/file"
+    else
+        sel=(--disks "${c%%:*}")
+        dir="$work/${c%%:*}"
+    fi
+    echo "== ${sel[*]}, $steps steps: preparing the packing and the LAMMPS case"
+    "$tool" prepare "${sel[@]}" --out "$dir" > "$dir.case.json"
+    n="$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["disks"])' "$dir.case.json")"
     for r in $(seq 1 "$rounds"); do
         # A cache line's round trip between cores 0 and 1, before the round's runs: the cost of
         # each line that crosses between two threads, which moves with the host (README.md).
@@ -117,10 +129,10 @@ for c in $cases; do
             # starts beside it: an interpreter starting up on a core takes it from the
             # threads (a quarter of a second of a python3 behind a shim slowed two-thread
             # runs of half a second by a third).
-            out="$(OMP_NUM_THREADS=1 taskset -c "$core" "$tool" time --disks "$n" --kind "$kind" --steps "$steps")"
+            out="$(OMP_NUM_THREADS=1 taskset -c "$core" "$tool" time "${sel[@]}" --kind "$kind" --steps "$steps")"
             python3 -c 'import json,sys; d=json.loads(sys.argv[1]); d["processes"]=1; print(json.dumps(d))' "$out" >> "$raw"
             if [ "$cores" -gt 1 ] && [ "${MDEM_THREADS_ROWS:-1}" = 1 ]; then
-                out="$(OMP_NUM_THREADS=2 "$tool" time --disks "$n" --kind "$kind" --steps "$steps")"
+                out="$(OMP_NUM_THREADS=2 "$tool" time "${sel[@]}" --kind "$kind" --steps "$steps")"
                 python3 -c 'import json,sys; d=json.loads(sys.argv[1]); d["processes"]=2; print(json.dumps(d))' "$out" >> "$raw"
             fi
         done
@@ -134,9 +146,9 @@ done
 cp "$work/20000/in.lammps" "$results/lammps_in_20000.lammps" 2>/dev/null || true
 
 python3 - "$raw" "$results" "$started" "$load_before" "$lmp_version" "$core" "$rounds" \
-    "$("$build/app/mdem" --version 2>/dev/null || echo mdem)" <<'PY'
+    "$("$build/app/mdem" --version 2>/dev/null || echo mdem)" "${packing_file:-}" <<'PY'
 import json, statistics, sys
-raw, results, started, load, lmp_version, core, rounds, version = sys.argv[1:]
+raw, results, started, load, lmp_version, core, rounds, version, packing_file = sys.argv[1:]
 rows = [json.loads(l) for l in open(raw) if l.strip()]
 trips = [r for r in rows if r["code"] == "roundtrip"]
 rows = [r for r in rows if r["code"] != "roundtrip"]
@@ -149,7 +161,8 @@ best = {k: max(x["particle_steps_per_second"] for x in v) for k, v in groups.ite
 L = ["# mdem and LAMMPS granular on the same packing", "",
      f"- date: {started}; {version}; LAMMPS {lmp_version} (Debian)",
      f"- CPU: {cpu}; 1-process runs pinned to core {core}; load average at the start: {load}",
-     "- packing: the deposited cliff (examples/cliff_packing.csv) tiled side by side; right wall removed at t = 0;",
+     ("- packing: the deposited cliff (examples/cliff_packing.csv) tiled side by side; right wall removed at t = 0;"
+      if not packing_file else f"- packing: {packing_file} (MDEM_BENCH_PACKING); right wall removed at t = 0;"),
      "  Table 1's contact law, rough floor, gravity, dt = 2e-4 s, skin 0.025 m; both codes step the same disks",
      "  from rest for the same number of steps (bench/export_lammps.cpp: how the LAMMPS case is matched)",
      f"- median (and best) of {rounds} alternating rounds; particle-steps count the mobile disks (not the frozen floor grains)",

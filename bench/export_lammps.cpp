@@ -1,11 +1,13 @@
 // mdem_bench_case: the mdem side of the LAMMPS comparison (compare_lammps.sh).
 //
-//   mdem_bench_case prepare --disks N --out DIR
+//   mdem_bench_case prepare (--disks N | --packing FILE [--width W]) --out DIR
 //       builds the benchmark packing of N disks (packing.hpp: the deposited cliff tiled side
-//       by side) and writes DIR/case.json (box, counts), DIR/lammps.data (LAMMPS data file,
-//       atom_style sphere) and DIR/in.lammps (the same case for LAMMPS granular: contact law,
-//       walls, floor, gravity, dt, skin);
-//   mdem_bench_case time --disks N --kind bonded|unbonded --steps S [--profile]
+//       by side), or reads FILE (an assembly CSV, as `mdem pack` writes it; its box W wide,
+//       by default to its rightmost disk edge), and writes DIR/case.json (box, counts),
+//       DIR/lammps.data (LAMMPS data file, atom_style sphere) and DIR/in.lammps (the same
+//       case for LAMMPS granular: contact law, walls, floor, gravity, dt, skin);
+//   mdem_bench_case time (--disks N | --packing FILE [--width W]) --kind bonded|unbonded
+//                        --steps S [--after A] [--profile]
 //       steps mdem on the same packing S times from t = 0 (the paper's case b or a: right
 //       wall removed at t = 0) and prints one JSON line: particle-steps per second and what
 //       the window contained (neighbour rebuilds, breaks, contacts and bonds per disk);
@@ -171,9 +173,8 @@ std::string lammps_input(const World &w, double rho) {
     return o.str();
 }
 
-int prepare(std::size_t disks, const fs::path &out) {
+int prepare(const TiledPacking &p, const fs::path &out) {
     fs::create_directories(out);
-    const TiledPacking p = bench_packing(disks);
     const World w = make_world(StepKind::unbonded, p);
     const double rho = bench_scenario(StepKind::unbonded, p.width).packing.density;
     write_file_atomic(out / "lammps.data", lammps_data(w, rho));
@@ -185,6 +186,7 @@ int prepare(std::size_t disks, const fs::path &out) {
     j["height"] = p.height;
     j["tiles"] = p.tiles;
     j["tile_disks"] = p.tile_disks;
+    j["packing"] = p.source;
     j["stability_limit_dt"] = stability_limit(w).dt;
     j["dt"] = w.def().dt;
     write_file_atomic(out / "case.json", j.dump(2) + "\n");
@@ -192,10 +194,9 @@ int prepare(std::size_t disks, const fs::path &out) {
     return 0;
 }
 
-int time_steps(std::size_t disks, const std::string &kind_s, std::uint64_t steps, bool profile,
+int time_steps(const TiledPacking &p, const std::string &kind_s, std::uint64_t steps, bool profile,
                std::uint64_t after) {
     const StepKind kind = kind_s == "bonded" ? StepKind::bonded : StepKind::unbonded;
-    const TiledPacking p = bench_packing(disks);
     World w = make_world(kind, p);
     for (std::uint64_t k = 0; k < after; ++k)
         w.step();
@@ -344,15 +345,37 @@ int main(int argc, char **argv) {
                  "timing on it (bench/compare_lammps.sh)",
                  "mdem_bench_case"};
     cli.require_subcommand(1);
-    std::size_t disks = 20000;
-    std::string out, kind = "bonded";
+    std::size_t disks = 0;
+    std::string out, kind = "bonded", packing;
+    double width = 0.0;
     std::uint64_t steps = 1000, after = 0;
     bool profile = false;
+    const CLI::Validator at_least_one(
+        [](std::string &v) {
+            return v.find_first_not_of("0123456789") == std::string::npos &&
+                           v.find_first_not_of('0') != std::string::npos
+                       ? std::string{}
+                       : "give a whole number of at least 1, not " + v;
+        },
+        "N >= 1");
+    // The packing: the benchmark's of N disks, or an assembly CSV.
+    const auto packing_options = [&](CLI::App *sub) {
+        auto *d = sub->add_option("--disks", disks, "Disks of the benchmark packing")
+                      ->check(at_least_one);
+        auto *f = sub->add_option("--packing", packing,
+                                  "An assembly CSV (as mdem pack writes it) instead")
+                      ->check(CLI::ExistingFile)
+                      ->excludes(d);
+        sub->add_option("--width", width,
+                        "The box width for --packing, m (default: its rightmost disk edge)")
+            ->check(CLI::PositiveNumber)
+            ->needs(f);
+    };
     auto *prep = cli.add_subcommand("prepare", "Build the packing and write the LAMMPS case");
-    prep->add_option("--disks", disks, "Number of disks")->required()->check(CLI::PositiveNumber);
+    packing_options(prep);
     prep->add_option("--out", out, "Directory to write")->required();
     auto *tim = cli.add_subcommand("time", "Step mdem on a prepared packing and time it");
-    tim->add_option("--disks", disks, "Number of disks")->required()->check(CLI::PositiveNumber);
+    packing_options(tim);
     tim->add_option("--kind", kind, "bonded (case b) or unbonded (case a)")
         ->check(CLI::IsMember({"bonded", "unbonded"}));
     tim->add_option("--steps", steps, "Steps to time")->required()->check(CLI::NonNegativeNumber);
@@ -373,9 +396,23 @@ int main(int argc, char **argv) {
     } catch (const CLI::ParseError &e) {
         return cli.exit(e) == 0 ? 0 : 2;
     }
+    if ((prep->parsed() || tim->parsed()) && disks == 0 && packing.empty()) {
+        std::cerr << "mdem_bench_case: error: give --disks N or --packing FILE\n";
+        return 2;
+    }
+    // The packing's file and width are input: their errors are the user's (exit code 2).
+    TiledPacking p;
+    if (prep->parsed() || tim->parsed()) {
+        try {
+            p = packing.empty() ? bench_packing(disks) : file_packing(packing, width);
+        } catch (const std::exception &e) {
+            std::cerr << "mdem_bench_case: error: " << e.what() << "\n";
+            return packing.empty() ? 1 : 2;
+        }
+    }
     try {
         if (prep->parsed())
-            return prepare(disks, out);
+            return prepare(p, out);
         if (rt->parsed()) {
             if (cores[0] == cores[1]) {
                 std::cerr << "mdem_bench_case: error: --cores: give two different cores\n";
@@ -385,7 +422,7 @@ int main(int argc, char **argv) {
         }
         if (sy->parsed())
             return sync_cost();
-        return time_steps(disks, kind, steps, profile, after);
+        return time_steps(p, kind, steps, profile, after);
     } catch (const std::exception &e) {
         std::cerr << "mdem_bench_case: error: " << e.what() << "\n";
         return 1;

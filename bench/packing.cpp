@@ -71,7 +71,41 @@ Scenario bench_scenario(StepKind kind, double width) {
 }
 
 TiledPacking bench_packing(std::size_t n) {
-    return tile_cliff(read_assembly_csv(examples_dir() / "cliff_packing.csv"), n);
+    const auto file = examples_dir() / "cliff_packing.csv";
+    TiledPacking p = tile_cliff(read_assembly_csv(file), n);
+    p.source = file.string() + " tiled";
+    return p;
+}
+
+TiledPacking file_packing(const std::filesystem::path &csv, double width,
+                          const std::string &option) {
+    TiledPacking out;
+    out.disks = read_assembly_csv(csv);
+    out.source = csv.string();
+    out.tiles = 1;
+    out.tile_disks = out.disks.size();
+    double right = 0.0;
+    for (std::size_t i = 0; i < out.disks.size(); ++i) {
+        right = std::max(right, out.disks.x[i] + out.disks.r[i]);
+        out.height = std::max(out.height, out.disks.z[i] + out.disks.r[i]);
+    }
+    if (out.disks.size() == 0)
+        throw std::invalid_argument(csv.string() + ": no disks");
+    if (width == 0.0)
+        width = right;
+    // A packing pressed against its box's wall overlaps it by a little (at most a radius).
+    double rmin = out.disks.r[0];
+    for (const double r : out.disks.r)
+        rmin = std::min(rmin, r);
+    if (!(width > 0.0) || width < right - rmin) {
+        char msg[160];
+        std::snprintf(msg, sizeof msg,
+                      "--%s: %.6g m is left of the packing's rightmost disk edge, %.6g m",
+                      option.c_str(), width, right);
+        throw std::invalid_argument(csv.string() + ": " + msg);
+    }
+    out.width = width;
+    return out;
 }
 
 World make_world(StepKind kind, const TiledPacking &p) {

@@ -57,6 +57,7 @@ struct TiledPacking {
     double height = 0.0;        // m: the highest disk top
     std::size_t tiles = 0;      // tiles side by side (the last one cut)
     std::size_t tile_disks = 0; // disks in one tile
+    std::string source;         // where the disks came from (the tile's or the packing's file)
 };
 
 // Tiles `tile` (deposited in a box [0, tile_width], on the rough floor) side by side to
@@ -77,6 +78,12 @@ Scenario bench_scenario(StepKind kind, double width);
 
 // The benchmark packing of n disks: examples/cliff_packing.csv tiled to n.
 TiledPacking bench_packing(std::size_t n);
+
+// A packing read from an assembly CSV (as `mdem pack` writes it), in a box `width` wide (the
+// right wall there); width 0: at the rightmost disk edge. Throws IoError for a file that
+// cannot be read and std::invalid_argument, naming `option`, for a width left of a disk.
+TiledPacking file_packing(const std::filesystem::path &csv, double width,
+                          const std::string &option = "width");
 
 // A world holding the packing, ready to step from t = 0 (bonds formed, when bonded, at the
 // first step as in mdem run). Refuses a dt above the stability limit (BuildError).

@@ -1,0 +1,44 @@
+#!/usr/bin/env bash
+# Tests of mdem_bench_case's packing options: the benchmark packing or an assembly CSV
+# (`--packing`, `--width`), bad input refused with exit code 2 and nothing written.
+# Usage: case_test.sh MDEM_BENCH_CASE SOURCE_DIR
+set -uo pipefail
+tool=$1
+src=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+export OMP_NUM_THREADS=1
+
+refused() { # refused NEEDLE ARGS... : exit code 2, the message has NEEDLE, no directory
+    local needle=$1; shift
+    local out rc
+    out=$("$tool" "$@" 2>&1); rc=$?
+    [ $rc -eq 2 ] || fail "expected exit code 2, got $rc for: $* ($out)"
+    grep -qF -- "$needle" <<<"$out" || fail "message lacks '$needle': $out"
+    [ ! -e "$work/refused" ] || fail "output written for refused input: $*"
+}
+
+cliff="$src/examples/cliff_packing.csv"
+refused "give --disks N or --packing FILE" time --kind unbonded --steps 1
+refused "at least 1" time --disks 0 --steps 1
+refused "excludes" time --disks 10 --packing "$cliff" --steps 1
+refused "requires --packing" time --disks 10 --width 12 --steps 1
+refused "does not exist" prepare --packing "$work/none.csv" --out "$work/refused"
+refused "rightmost disk edge, 10" prepare --packing "$cliff" --width 5 --out "$work/refused"
+printf 'x,z,r\n1,2\n' > "$work/bad.csv"
+refused "bad.csv:2: expected 3 fields" prepare --packing "$work/bad.csv" --out "$work/refused"
+
+# The cliff's own packing (772 disks in its 10 m box) stepped as given, and the LAMMPS case
+# written for it.
+out=$("$tool" time --packing "$cliff" --width 10 --kind unbonded --steps 20) || fail "time failed"
+grep -q '"disks":772,' <<<"$out" || fail "time did not step the file's 772 disks: $out"
+"$tool" prepare --packing "$cliff" --out "$work/case" > "$work/case.json" || fail "prepare failed"
+for f in case.json lammps.data in.lammps; do
+    [ -s "$work/case/$f" ] || fail "prepare wrote no $f"
+done
+grep -q '"disks": 772' "$work/case/case.json" || fail "case.json: $(cat "$work/case/case.json")"
+grep -qF "\"packing\": \"$cliff\"" "$work/case/case.json" || fail "case.json names no packing"
+# The default width is the packing's rightmost disk edge, a little past the box it settled in.
+grep -q '"width": 10.00' "$work/case/case.json" || fail "default width: $(cat "$work/case/case.json")"
+echo "ok"
