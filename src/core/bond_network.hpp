@@ -8,6 +8,7 @@
 #include "core/incidence.hpp"
 #include "core/particle_store.hpp"
 
+#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -59,8 +60,13 @@ struct BondLaw {
         if (blen >= dcr2 * dlen) {
             mode = BreakMode::tension; // eq. 14
         } else {
-            // eq. 15 in compression, eq. 16 in tension
-            const double strength = stretch < 0.0 ? c_dem + std::abs(en) * tan_phi : c_dem;
+            // eq. 15 in compression, eq. 16 in tension. Half the bonds of a packing at rest
+            // are in compression, in no order a branch predictor could learn: the friction
+            // term is masked rather than branched on (c_dem + 0.0 is c_dem).
+            const double friction = std::abs(en) * tan_phi;
+            const std::uint64_t compressed = -static_cast<std::uint64_t>(stretch < 0.0);
+            const double strength =
+                c_dem + std::bit_cast<double>(std::bit_cast<std::uint64_t>(friction) & compressed);
             if (es2 >= strength * strength)
                 mode = BreakMode::shear;
         }
