@@ -11,6 +11,7 @@
 #include "core/vectors.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <stdexcept>
@@ -40,9 +41,12 @@ public:
     //
     // `cuts`, when given (non-decreasing, from 0 to count; else equal ranges), are the
     // ranges of pairs, one per thread: those the caller's threads have just written.
+    //
+    // With `padded`, also the padded lists of add_forces_padded.
     template <class First, class Second>
     void build(std::size_t n, std::size_t count, First first, Second second,
-               const std::vector<std::size_t> *cuts = nullptr) {
+               const std::vector<std::size_t> *cuts = nullptr, bool padded = false) {
+        padded_ = false;
         const bool by_cuts = cuts != nullptr && cuts->size() > 2 && cuts->front() == 0 &&
                              cuts->back() == count && std::is_sorted(cuts->begin(), cuts->end());
         const int threads = !parallel_worth(count) ? 1
@@ -62,6 +66,8 @@ public:
             fill_.assign(second_start_.begin(), second_start_.end() - 1);
             for (std::size_t k = 0; k < count; ++k)
                 second_[fill_[second(k)]++] = static_cast<std::uint32_t>(k);
+            if (padded)
+                build_padded(1);
             return;
         }
         const auto pairs_of = [&](std::size_t r) { return by_cuts ? (*cuts)[r] : r * count / nt; };
@@ -140,6 +146,8 @@ public:
         for (const std::uint8_t ok : ok_)
             if (!ok)
                 fail();
+        if (padded)
+            build_padded(parallel_worth(n) ? std::min(threads, thread_count()) : 1);
     }
 
     // Adds to fx, fz the forces of disk i's pairs, in increasing pair index, from per-pair
@@ -161,6 +169,37 @@ public:
             more(k, 0U);
         }
     }
+    // The same sums as add_forces, in the same order, with no loop whose length varies from
+    // disk to disk: each disk's pairs are `padded_width` to a disk, padded with pair `count`
+    // (one past the last, whose slots the caller holds at zero), and a disk with more has the
+    // rest in a list of its own. A packing deposited in one piece gives every disk its own
+    // number of pairs, and the two loops of add_forces then end where no branch predictor
+    // can tell (on the 2e4 deposited strip the sums took about 1.5 times as long as on the
+    // benchmark's tiled one, whose disks repeat). Padding adds +0.0, which leaves a sum as it
+    // was unless the sum is -0.0: for sums that start at +0.0 (which then never become
+    // -0.0), such as the step's without viscosity. more(k, s) as for add_forces, and
+    // (count, 0) for each padding.
+    static constexpr std::size_t padded_width = 8;
+    bool padded() const {
+        return padded_;
+    }
+    template <class More>
+    void add_forces_padded(std::size_t i, const double *pair_fx, const double *pair_fz, double &fx,
+                           double &fz, More &&more) const {
+        const auto term = [&](std::uint32_t e) {
+            const std::uint32_t k = e & index_mask, s = e >> 31;
+            // The second disk takes the opposite force: x - y is x + (-y), bit for bit.
+            const std::uint64_t flip = std::uint64_t{s} << 63;
+            fx += std::bit_cast<double>(std::bit_cast<std::uint64_t>(pair_fx[k]) ^ flip);
+            fz += std::bit_cast<double>(std::bit_cast<std::uint64_t>(pair_fz[k]) ^ flip);
+            more(k, s);
+        };
+        const std::uint32_t *e = pad_.data() + padded_width * i;
+        for (std::size_t m = 0; m < padded_width; ++m)
+            term(e[m]);
+        for (std::uint32_t o = over_start_[i]; o < over_start_[i + 1]; ++o)
+            term(over_[o]);
+    }
     // The first pair whose first disk is i or after (i <= n).
     std::size_t first_pair_of(std::size_t i) const {
         return first_start_[i];
@@ -174,6 +213,59 @@ private:
     std::vector<std::uint32_t> second_start_; // disk i is second of second_[second_start_[i] ..]
     std::vector<std::uint32_t> second_;
     std::vector<std::uint32_t> fill_; // scratch of the serial build
+    // The padded table: padded_width entries a disk, then over_ from over_start_[i]; an
+    // entry is k, with the top bit set when the disk is the pair's second.
+    static constexpr std::uint32_t index_mask = 0x7fffffffU;
+    std::vector<std::uint32_t> pad_, over_start_, over_;
+    bool padded_ = false;                   // built (a list of fewer than 2^31 pairs)
+    std::vector<std::uint32_t> over_count_; // scratch: each disk's entries past the width
+    // Builds the padded table from the table just built, on `threads` ranges of disks.
+    void build_padded(int threads) {
+        const std::size_t n = second_start_.size() - 1, count = second_.size();
+        padded_ = count < index_mask;
+        if (!padded_)
+            return;
+        const auto zero = static_cast<std::uint32_t>(count);
+        pad_.resize(padded_width * n);
+        over_count_.resize(n + 1);
+        over_start_.resize(n + 1);
+        const auto entries = [&](std::size_t i) {
+            return std::size_t{second_start_[i + 1] - second_start_[i]} +
+                   (first_start_[i + 1] - first_start_[i]);
+        };
+        in_ranges(threads, n, [&](std::size_t a, std::size_t b, std::size_t) {
+            for (std::size_t i = a; i < b; ++i)
+                over_count_[i] =
+                    static_cast<std::uint32_t>(std::max(entries(i), padded_width) - padded_width);
+        });
+        std::uint32_t at = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            over_start_[i] = at;
+            at += over_count_[i];
+        }
+        over_start_[n] = at;
+        over_.resize(at);
+        in_ranges(threads, n, [&](std::size_t a, std::size_t b, std::size_t) {
+            for (std::size_t i = a; i < b; ++i) {
+                std::uint32_t *e = pad_.data() + padded_width * i;
+                std::uint32_t *o = over_.data() + over_start_[i];
+                std::size_t m = 0;
+                const auto put = [&](std::uint32_t v) {
+                    if (m < padded_width)
+                        e[m] = v;
+                    else
+                        o[m - padded_width] = v;
+                    ++m;
+                };
+                for (std::uint32_t q = second_start_[i]; q < second_start_[i + 1]; ++q)
+                    put(second_[q] | (std::uint32_t{1} << 31));
+                for (std::uint32_t k = first_start_[i]; k < first_start_[i + 1]; ++k)
+                    put(k);
+                for (; m < padded_width; ++m)
+                    e[m] = zero;
+            }
+        });
+    }
     // Scratch of the threaded build, per range (a line of its own for its thread's writes):
     // the count, then the place of the next pair, of each of its disks' pairs as second disk;
     // its pairs whose second disk is a later range's; its disks' total.

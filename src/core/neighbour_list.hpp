@@ -70,7 +70,7 @@ private:
     void build_incidence(bool by_parts = false) {
         incidence_.build(
             x_ref_.size(), pairs_.size(), [&](std::size_t k) { return pairs_[k].i; },
-            [&](std::size_t k) { return pairs_[k].j; }, by_parts ? &part_start_ : nullptr);
+            [&](std::size_t k) { return pairs_[k].j; }, by_parts ? &part_start_ : nullptr, true);
     }
 };
 

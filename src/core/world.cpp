@@ -288,8 +288,11 @@ void World::apply_schedule() {
 // (core/incidence.hpp). The pairs' masses are found anew in the contact pass when the list
 // was rebuilt or a mass changed, each thread those of its own pairs.
 void World::size_pair_slots() {
-    for (auto *slots : {&pair_fx_, &pair_fz_, &pair_ft_})
-        resize_with_room(*slots, nlist_.pairs().size());
+    // One past the pairs: the zero slot of the incidence table's padding.
+    for (auto *slots : {&pair_fx_, &pair_fz_, &pair_ft_}) {
+        resize_with_room(*slots, nlist_.pairs().size() + 1);
+        slots->back() = 0.0;
+    }
 }
 
 void World::prepare_contacts() {
@@ -376,13 +379,21 @@ template <bool Bonds> void World::sum_pair_forces(std::size_t begin, std::size_t
     auto &p = particles;
     const Incidence &inc = nlist_.incidence();
     const double c = def_.viscosity;
+    // Without the viscous term every sum starts at +0.0, and the padded table (no loop of a
+    // length that varies from disk to disk) gives the same sums. Not with bonds: the bonds'
+    // own loops, which follow, were then predicted worse (the 2e4 deposited strip, one
+    // thread: 62-64 -> 66-67 ns a particle-step, against 41-43 -> 35-37 without bonds).
+    const bool padded = !Bonds && c == 0.0 && inc.padded();
     each_moving(begin, end, [&](std::size_t a, std::size_t b) {
         for (std::size_t i = a; i < b; ++i) {
             const double ri = p.r[i];
             // The step's forces start here: the viscous term (zero by default), no torque.
             double fx = c > 0.0 ? -c * p.vx[i] : 0.0, fz = c > 0.0 ? -c * p.vz[i] : 0.0, tq = 0.0;
-            inc.add_forces(i, pair_fx_.data(), pair_fz_.data(), fx, fz,
-                           [&](std::uint32_t k, std::uint32_t) { tq += ri * pair_ft_[k]; });
+            const auto torque = [&](std::uint32_t k, std::uint32_t) { tq += ri * pair_ft_[k]; };
+            if (padded)
+                inc.add_forces_padded(i, pair_fx_.data(), pair_fz_.data(), fx, fz, torque);
+            else
+                inc.add_forces(i, pair_fx_.data(), pair_fz_.data(), fx, fz, torque);
             if constexpr (Bonds)
                 bonds_.add_forces(i, fx, fz, tq);
             p.fx[i] = fx;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cstdint>
 #include <random>
 #include <stdexcept>
@@ -30,6 +31,44 @@ std::vector<std::vector<Entry>> read_table(const Incidence &inc, std::size_t n) 
 
 using Pairs = std::vector<std::pair<std::uint32_t, std::uint32_t>>;
 
+// The padded lists of the same pairs: each disk's entries as in the table, then pair `count`
+// (side 0) up to the width; and the same sums, bit for bit, as add_forces, from +0.0.
+void expect_padded(std::size_t n, const Pairs &pairs, const std::vector<std::size_t> *cuts,
+                   const Incidence &plain, const std::vector<std::vector<Entry>> &expected) {
+    const std::size_t count = pairs.size(), width = Incidence::padded_width;
+    Incidence inc;
+    inc.build(
+        n, count, [&](std::size_t k) { return pairs[k].first; },
+        [&](std::size_t k) { return pairs[k].second; }, cuts, true);
+    ASSERT_TRUE(inc.padded());
+    std::mt19937_64 rng(3);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    std::vector<double> fx_slots(count + 1), fz_slots(count + 1);
+    for (std::size_t k = 0; k < count; ++k) {
+        fx_slots[k] = u(rng);
+        fz_slots[k] = k % 5 == 0 ? 0.0 : u(rng); // zeros, as a pair that does not touch
+    }
+    fx_slots[count] = fz_slots[count] = 0.0; // the padding's slot
+    std::size_t over = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        std::vector<Entry> got;
+        double fx = 0.0, fz = 0.0, ax = 0.0, az = 0.0;
+        inc.add_forces_padded(
+            i, fx_slots.data(), fz_slots.data(), fx, fz,
+            [&](std::uint32_t k, std::uint32_t side) { got.emplace_back(k, side); });
+        plain.add_forces(i, fx_slots.data(), fz_slots.data(), ax, az,
+                         [](std::uint32_t, std::uint32_t) {});
+        std::vector<Entry> want = expected[i];
+        for (std::size_t m = want.size(); m < width; ++m)
+            want.emplace_back(static_cast<std::uint32_t>(count), 0U);
+        over += expected[i].size() > width ? 1 : 0;
+        ASSERT_EQ(got, want) << "disk " << i;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(fx), std::bit_cast<std::uint64_t>(ax)) << i;
+        ASSERT_EQ(std::bit_cast<std::uint64_t>(fz), std::bit_cast<std::uint64_t>(az)) << i;
+    }
+    EXPECT_GT(over, 0U); // some disks have more pairs than the width
+}
+
 // The table of `pairs` (sorted by (i, j), i < j < n) on 1, 2, 3 and 5 threads against its
 // definition, and each disk's first pair against a search of the list; with `cuts`, built
 // on those ranges of pairs (on as many threads as there are, or fewer).
@@ -50,7 +89,9 @@ void expect_table(std::size_t n, const Pairs &pairs,
             n, pairs.size(), [&](std::size_t k) { return pairs[k].first; },
             [&](std::size_t k) { return pairs[k].second; }, cuts);
         EXPECT_TRUE(inc.built_for(n));
+        EXPECT_FALSE(inc.padded());
         EXPECT_EQ(read_table(inc, n), expected) << threads << " threads";
+        expect_padded(n, pairs, cuts, inc, expected);
         // The first pair of each disk or after (disks without pairs among them, and n).
         for (std::size_t i = 0; i <= n; ++i) {
             const auto first =
