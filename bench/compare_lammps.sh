@@ -116,7 +116,7 @@ for c in $cases; do
     fi
     echo "== ${sel[*]}, $steps steps: preparing the packing and the LAMMPS case"
     "$tool" prepare "${sel[@]}" --out "$dir" > "$dir.case.json"
-    n="$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["disks"])' "$dir.case.json")"
+    n="$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["disks"])' "$dir/case.json")"
     for r in $(seq 1 "$rounds"); do
         # A cache line's round trip between cores 0 and 1, before the round's runs: the cost of
         # each line that crosses between two threads, which moves with the host (README.md).
@@ -143,7 +143,11 @@ for c in $cases; do
         echo "   round $r of $rounds done"
     done
 done
-cp "$work/20000/in.lammps" "$results/lammps_in_20000.lammps" 2>/dev/null || true
+if [ -n "$packing_file" ]; then
+    cp "$work/file/in.lammps" "$results/lammps_in_packing.lammps"
+else
+    cp "$work/20000/in.lammps" "$results/lammps_in_20000.lammps" 2>/dev/null || true
+fi
 
 python3 - "$raw" "$results" "$started" "$load_before" "$lmp_version" "$core" "$rounds" \
     "$("$build/app/mdem" --version 2>/dev/null || echo mdem)" "${packing_file:-}" <<'PY'
@@ -210,7 +214,8 @@ if trips:
             L.append(f"| {n:,} | {i + 1} | {t['roundtrip_ns']:.0f} | {rb} | {ru} |")
     L.append("")
 L.append("The bonded mdem step is compared with unbonded LAMMPS granular (the closest LAMMPS runs here).")
-L.append("Raw runs: lammps.json; the LAMMPS input of the 2e4 case: lammps_in_20000.lammps.")
+L.append("Raw runs: lammps.json; the LAMMPS input: "
+         + ("lammps_in_packing.lammps." if packing_file else "of the 2e4 case, lammps_in_20000.lammps."))
 text = "\n".join(L) + "\n"
 open(f"{results}/lammps.md", "w").write(text)
 json.dump(rows + trips, open(f"{results}/lammps.json", "w"), indent=1)

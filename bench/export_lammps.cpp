@@ -44,6 +44,7 @@
 #include "io/assembly_csv.hpp"
 #include "io/atomic_file.hpp"
 #include "mdem/version.hpp"
+#include "scenario/builder.hpp"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -174,8 +175,8 @@ std::string lammps_input(const World &w, double rho) {
 }
 
 int prepare(const TiledPacking &p, const fs::path &out) {
-    fs::create_directories(out);
     const World w = make_world(StepKind::unbonded, p);
+    fs::create_directories(out);
     const double rho = bench_scenario(StepKind::unbonded, p.width).packing.density;
     write_file_atomic(out / "lammps.data", lammps_data(w, rho));
     write_file_atomic(out / "in.lammps", lammps_input(w, rho));
@@ -423,6 +424,11 @@ int main(int argc, char **argv) {
         if (sy->parsed())
             return sync_cost();
         return time_steps(p, kind, steps, profile, after);
+    } catch (const BuildError &e) {
+        // The scenario refused the disks (a dt above their stability limit): for a packing
+        // file, the user's input.
+        std::cerr << "mdem_bench_case: error: " << e.what() << "\n";
+        return packing.empty() ? 1 : 2;
     } catch (const std::exception &e) {
         std::cerr << "mdem_bench_case: error: " << e.what() << "\n";
         return 1;

@@ -5,6 +5,7 @@
 #include "scenario/scenario_loader.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <numeric>
@@ -97,10 +98,10 @@ TiledPacking file_packing(const std::filesystem::path &csv, double width,
     double rmin = out.disks.r[0];
     for (const double r : out.disks.r)
         rmin = std::min(rmin, r);
-    if (!(width > 0.0) || width < right - rmin) {
+    if (!(width > 0.0) || !std::isfinite(width) || width < right - rmin) {
         char msg[160];
         std::snprintf(msg, sizeof msg,
-                      "--%s: %.6g m is left of the packing's rightmost disk edge, %.6g m",
+                      "--%s: %.6g m: the box must reach the packing's rightmost disk edge, %.6g m",
                       option.c_str(), width, right);
         throw std::invalid_argument(csv.string() + ": " + msg);
     }

@@ -217,14 +217,14 @@ private:
     // entry is k, with the top bit set when the disk is the pair's second.
     static constexpr std::uint32_t index_mask = 0x7fffffffU;
     std::vector<std::uint32_t> pad_, over_start_, over_;
-    bool padded_ = false;                   // built (a list of fewer than 2^31 pairs)
+    bool padded_ = false;                   // built (asked for, and fewer than 2^31 pairs)
     std::vector<std::uint32_t> over_count_; // scratch: each disk's entries past the width
     // Builds the padded table from the table just built, on `threads` ranges of disks.
     void build_padded(int threads) {
         const std::size_t n = second_start_.size() - 1, count = second_.size();
-        padded_ = count < index_mask;
-        if (!padded_)
-            return;
+        if (count >= index_mask)
+            return; // not padded: add_forces
+        padded_ = false;
         const auto zero = static_cast<std::uint32_t>(count);
         pad_.resize(padded_width * n);
         over_count_.resize(n + 1);
@@ -265,6 +265,7 @@ private:
                     e[m] = zero;
             }
         });
+        padded_ = true; // complete
     }
     // Scratch of the threaded build, per range (a line of its own for its thread's writes):
     // the count, then the place of the next pair, of each of its disks' pairs as second disk;

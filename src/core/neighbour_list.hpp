@@ -53,8 +53,10 @@ public:
     }
     // The first pair whose first disk is i or after (the list is sorted by (i, j)).
     std::size_t first_pair_of(std::size_t i) const;
-    // The pairs of each disk, rebuilt with the list.
+    // The pairs of each disk, rebuilt with the list; with its padded lists
+    // (Incidence::add_forces_padded) while `set_padded(true)`, the default.
     const Incidence &incidence() const { return incidence_; }
+    void set_padded(bool padded) { padded_ = padded; }
 
 private:
     double skin_;
@@ -70,8 +72,9 @@ private:
     void build_incidence(bool by_parts = false) {
         incidence_.build(
             x_ref_.size(), pairs_.size(), [&](std::size_t k) { return pairs_[k].i; },
-            [&](std::size_t k) { return pairs_[k].j; }, by_parts ? &part_start_ : nullptr, true);
+            [&](std::size_t k) { return pairs_[k].j; }, by_parts ? &part_start_ : nullptr, padded_);
     }
+    bool padded_ = true;
 };
 
 } // namespace mdem

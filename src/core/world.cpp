@@ -230,6 +230,8 @@ void World::forces_and_update(bool test_skin) {
             sec[1] += prepared + seconds(start, clock::now());
         {
             StageTimer t(profiling, sec[1]);
+            // The padded lists only where sum_pair_forces reads them (no bonds, no viscosity).
+            nlist_.set_padded(!bonded && def_.viscosity == 0.0);
             nlist_.rebuild(p, &split_pairs_);
         }
         forces_and_update(false);

@@ -46,7 +46,8 @@ void expect_padded(std::size_t n, const Pairs &pairs, const std::vector<std::siz
     std::vector<double> fx_slots(count + 1), fz_slots(count + 1);
     for (std::size_t k = 0; k < count; ++k) {
         fx_slots[k] = u(rng);
-        fz_slots[k] = k % 5 == 0 ? 0.0 : u(rng); // zeros, as a pair that does not touch
+        // Zeros, as a pair that does not touch, and -0.0, which a force component can be.
+        fz_slots[k] = k % 5 == 0 ? 0.0 : k % 7 == 0 ? -0.0 : u(rng);
     }
     fx_slots[count] = fz_slots[count] = 0.0; // the padding's slot
     std::size_t over = 0;
@@ -160,6 +161,31 @@ TEST(Incidence, ListsPairsWhoseSecondDisksLieInOtherRangesForAnyThreadCount) {
         expect_table(n, pairs, &c);
 }
 
+// Padded lists for disks without pairs, for no disks, and not kept by a build without them.
+TEST(Incidence, PadsDisksWithoutPairsAndForgetsThePaddingWhenRebuiltWithout) {
+    const auto none = [](std::size_t) { return std::uint32_t{0}; };
+    Incidence inc;
+    inc.build(5, 0, none, none, nullptr, true);
+    ASSERT_TRUE(inc.padded());
+    const double zero = 0.0;
+    for (std::size_t i = 0; i < 5; ++i) {
+        double fx = 0.0, fz = 0.0;
+        std::size_t seen = 0;
+        inc.add_forces_padded(i, &zero, &zero, fx, fz, [&](std::uint32_t k, std::uint32_t s) {
+            EXPECT_EQ(k, 0U); // the zero slot, one past no pairs
+            EXPECT_EQ(s, 0U);
+            ++seen;
+        });
+        EXPECT_EQ(seen, Incidence::padded_width);
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(fx), 0U); // +0.0
+        EXPECT_EQ(std::bit_cast<std::uint64_t>(fz), 0U);
+    }
+    inc.build(0, 0, none, none, nullptr, true);
+    EXPECT_TRUE(inc.padded());
+    inc.build(5, 0, none, none);
+    EXPECT_FALSE(inc.padded());
+}
+
 // The first pair of each disk or after, where the first disks leave gaps, and for no pairs.
 TEST(Incidence, FindsTheFirstPairOfEachDisk) {
     const std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs = {{5, 6}, {5, 7}, {8, 9}};
@@ -202,13 +228,17 @@ TEST(Incidence, RefusesPairsOutOfOrderOrWithTheSecondDiskFirst) {
             for (int threads : {1, 2, 3}) {
                 set_thread_count(std::min(threads, 2));
                 Incidence inc;
+                inc.build(
+                    5, 0, [](std::size_t) { return 0U; }, [](std::size_t) { return 0U; }, nullptr,
+                    true); // padded lists before the refused build
                 EXPECT_THROW(inc.build(
                                  n, pairs.size(), [&](std::size_t k) { return pairs[k].first; },
                                  [&](std::size_t k) { return pairs[k].second; },
-                                 threads == 3 ? &cuts : nullptr),
+                                 threads == 3 ? &cuts : nullptr, true),
                              std::logic_error)
                     << count << " pairs, fault " << fault << ", " << threads << " threads";
                 EXPECT_FALSE(inc.built_for(n)); // nothing half-built is taken for a table
+                EXPECT_FALSE(inc.padded());
             }
         }
     }
