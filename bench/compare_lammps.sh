@@ -115,7 +115,7 @@ for c in $cases; do
         dir="$work/${c%%:*}"
     fi
     echo "== ${sel[*]}, $steps steps: preparing the packing and the LAMMPS case"
-    "$tool" prepare "${sel[@]}" --out "$dir" > "$dir.case.json"
+    "$tool" prepare "${sel[@]}" --out "$dir" > /dev/null # it writes $dir/case.json
     n="$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["disks"])' "$dir/case.json")"
     for r in $(seq 1 "$rounds"); do
         # A cache line's round trip between cores 0 and 1, before the round's runs: the cost of

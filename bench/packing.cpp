@@ -78,31 +78,29 @@ TiledPacking bench_packing(std::size_t n) {
     return p;
 }
 
-TiledPacking file_packing(const std::filesystem::path &csv, double width,
-                          const std::string &option) {
+TiledPacking file_packing(const std::filesystem::path &csv, double width) {
     TiledPacking out;
     out.disks = read_assembly_csv(csv);
     out.source = csv.string();
     out.tiles = 1;
     out.tile_disks = out.disks.size();
-    double right = 0.0;
+    if (out.disks.size() == 0)
+        throw std::invalid_argument(csv.string() + ": no disks");
+    double right = 0.0, rmin = out.disks.r[0];
     for (std::size_t i = 0; i < out.disks.size(); ++i) {
         right = std::max(right, out.disks.x[i] + out.disks.r[i]);
         out.height = std::max(out.height, out.disks.z[i] + out.disks.r[i]);
+        rmin = std::min(rmin, out.disks.r[i]);
     }
-    if (out.disks.size() == 0)
-        throw std::invalid_argument(csv.string() + ": no disks");
     if (width == 0.0)
         width = right;
     // A packing pressed against its box's wall overlaps it by a little (at most a radius).
-    double rmin = out.disks.r[0];
-    for (const double r : out.disks.r)
-        rmin = std::min(rmin, r);
     if (!(width > 0.0) || !std::isfinite(width) || width < right - rmin) {
         char msg[160];
-        std::snprintf(msg, sizeof msg,
-                      "--%s: %.6g m: the box must reach the packing's rightmost disk edge, %.6g m",
-                      option.c_str(), width, right);
+        std::snprintf(
+            msg, sizeof msg,
+            "--width: %.6g m: the box must reach the packing's rightmost disk edge, %.6g m", width,
+            right);
         throw std::invalid_argument(csv.string() + ": " + msg);
     }
     out.width = width;

@@ -81,9 +81,8 @@ TiledPacking bench_packing(std::size_t n);
 
 // A packing read from an assembly CSV (as `mdem pack` writes it), in a box `width` wide (the
 // right wall there); width 0: at the rightmost disk edge. Throws IoError for a file that
-// cannot be read and std::invalid_argument, naming `option`, for a width left of a disk.
-TiledPacking file_packing(const std::filesystem::path &csv, double width,
-                          const std::string &option = "width");
+// cannot be read and std::invalid_argument (naming --width) for a width left of a disk.
+TiledPacking file_packing(const std::filesystem::path &csv, double width);
 
 // A world holding the packing, ready to step from t = 0 (bonds formed, when bonded, at the
 // first step as in mdem run). Refuses a dt above the stability limit (BuildError).

@@ -217,31 +217,22 @@ private:
     // entry is k, with the top bit set when the disk is the pair's second.
     static constexpr std::uint32_t index_mask = 0x7fffffffU;
     std::vector<std::uint32_t> pad_, over_start_, over_;
-    bool padded_ = false;                   // built (asked for, and fewer than 2^31 pairs)
-    std::vector<std::uint32_t> over_count_; // scratch: each disk's entries past the width
+    bool padded_ = false; // built (asked for, and fewer than 2^31 pairs)
     // Builds the padded table from the table just built, on `threads` ranges of disks.
     void build_padded(int threads) {
         const std::size_t n = second_start_.size() - 1, count = second_.size();
         if (count >= index_mask)
             return; // not padded: add_forces
-        padded_ = false;
         const auto zero = static_cast<std::uint32_t>(count);
         pad_.resize(padded_width * n);
-        over_count_.resize(n + 1);
         over_start_.resize(n + 1);
-        const auto entries = [&](std::size_t i) {
-            return std::size_t{second_start_[i + 1] - second_start_[i]} +
-                   (first_start_[i + 1] - first_start_[i]);
-        };
-        in_ranges(threads, n, [&](std::size_t a, std::size_t b, std::size_t) {
-            for (std::size_t i = a; i < b; ++i)
-                over_count_[i] =
-                    static_cast<std::uint32_t>(std::max(entries(i), padded_width) - padded_width);
-        });
+        // Each disk's entries past the width, from the table's starts.
         std::uint32_t at = 0;
         for (std::size_t i = 0; i < n; ++i) {
             over_start_[i] = at;
-            at += over_count_[i];
+            const std::uint32_t entries =
+                (second_start_[i + 1] - second_start_[i]) + (first_start_[i + 1] - first_start_[i]);
+            at += std::max(entries, std::uint32_t{padded_width}) - std::uint32_t{padded_width};
         }
         over_start_[n] = at;
         over_.resize(at);
