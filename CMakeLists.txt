@@ -21,8 +21,9 @@ target_compile_options(mdem_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   target_compile_options(mdem_warnings INTERFACE -Wno-restrict)
 endif()
-# Reproducible floating point: no fused multiply-add contraction.
-add_compile_options(-ffp-contract=off)
+# Reproducible floating point: no fused multiply-add contraction. No errno from the maths
+# library (the same values; a square root then stays inline, and loops of them vectorise).
+add_compile_options(-ffp-contract=off -fno-math-errno)
 
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -3,6 +3,9 @@
 #include "core/pair_search.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <bit>
+#include <cstdint>
 #include <numbers>
 
 namespace mdem {
@@ -65,21 +68,153 @@ void BondNetwork::set_theta_ref(const ParticleStore &p) {
         theta_ref_.clear();
 }
 
+namespace {
+
+// What the first pass over the bonds reads and writes. r, cos_a, sin_a and tq: the
+// corotational law only.
+struct BondArrays {
+    const Bond *bonds;
+    const double *x, *z, *r, *cos_a, *sin_a;
+    double *fx, *fz, *tq;
+    std::uint8_t *dead;
+};
+
+// dead_ of a bond that breaks at this step, until the pass has written its event.
+constexpr std::uint8_t breaks_now = 2;
+
+double masked(double v, std::uint64_t mask) {
+    return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & mask);
+}
+
+// Bond b at the relative vector (bx, bz) = x_j - x_i: its law (force, break check) and, for
+// the corotational law, its torques ti, tj on I and J.
+template <bool Corotational>
+BondLaw::Result bond_at(const BondLaw &law, const Bond &b, double bx, double bz, const double *r,
+                        const double *cos_a, const double *sin_a, double &ti, double &tj) {
+    if constexpr (Corotational) {
+        const double wi = r[b.i] / (r[b.i] + r[b.j]);
+        double dsx, dsz;
+        corotated_neutral(b.dx, b.dz, wi, cos_a[b.i], sin_a[b.i], cos_a[b.j], sin_a[b.j], dsx, dsz);
+        const BondLaw::Result f = law.evaluate(bx, bz, dsx, dsz, b.dlen);
+        // The force acts at the point dividing b in the ratio of the radii: torques
+        // w_i (b x F) on I and w_j (b x F) on J, whose sum balances the couple of the two
+        // forces, so the pair's angular momentum is kept.
+        const double moment = bx * f.fz - bz * f.fx;
+        ti = wi * moment;
+        tj = (1.0 - wi) * moment;
+        return f;
+    } else {
+        ti = tj = 0.0;
+        return law.evaluate(bx, bz, b.dx, b.dz, b.dlen);
+    }
+}
+
+// Bonds [begin, end): each one's force (and torques) into its own slots, zeros for a dead bond
+// and for one that breaks now (breakable), which is marked breaks_now. No branch, so that the
+// loop is vectorised; the slots written are the bonds' own, which nothing the loop reads
+// overlaps. Returns whether any bond breaks now.
+template <bool Corotational>
+[[gnu::always_inline]] inline bool
+bond_slots(const BondLaw law, const Bond *__restrict bonds, const double *__restrict x,
+           const double *__restrict z, const double *__restrict r, const double *__restrict cos_a,
+           const double *__restrict sin_a, double *__restrict fx, double *__restrict fz,
+           double *__restrict tq, std::uint8_t *__restrict dead, std::size_t begin, std::size_t end,
+           bool breakable) {
+    const std::uint64_t can = breakable ? 1U : 0U;
+    std::uint64_t any = 0;
+    for (std::size_t k = begin; k < end; ++k) {
+        const Bond &b = bonds[k];
+        double ti, tj;
+        const BondLaw::Result f = bond_at<Corotational>(law, b, x[b.j] - x[b.i], z[b.j] - z[b.i], r,
+                                                        cos_a, sin_a, ti, tj);
+        const std::uint64_t was = dead[k];
+        const std::uint64_t now =
+            can & static_cast<std::uint64_t>(f.broken != BreakMode::none) & (was ^ 1U);
+        const std::uint64_t acts = (now | was) - 1U; // all ones for a bond that acts
+        fx[k] = masked(f.fx, acts);
+        fz[k] = masked(f.fz, acts);
+        if constexpr (Corotational) {
+            tq[2 * k] = masked(ti, acts);
+            tq[2 * k + 1] = masked(tj, acts);
+        }
+        dead[k] = static_cast<std::uint8_t>(was | (now << 1U));
+        any |= now;
+    }
+    return any != 0;
+}
+template <bool Corotational>
+[[gnu::always_inline]] inline bool bond_slots(const BondLaw &law, const BondArrays &a,
+                                              std::size_t begin, std::size_t end, bool breakable) {
+    return bond_slots<Corotational>(law, a.bonds, a.x, a.z, a.r, a.cos_a, a.sin_a, a.fx, a.fz, a.tq,
+                                    a.dead, begin, end, breakable);
+}
+
+// The kernel, once for any processor and, on x86-64, once for those with AVX2 (4 bonds at a
+// time). Their operations are the same IEEE ones (no fused multiply-add: -ffp-contract=off),
+// so both give the same bits; BondNetwork::use_avx2 chooses.
+template <bool Corotational>
+bool portable_slots(const BondLaw &law, const BondArrays &a, std::size_t begin, std::size_t end,
+                    bool breakable) {
+    return bond_slots<Corotational>(law, a, begin, end, breakable);
+}
+#if defined(__x86_64__)
+template <bool Corotational>
+[[gnu::target("avx2")]] bool avx2_slots(const BondLaw &law, const BondArrays &a, std::size_t begin,
+                                        std::size_t end, bool breakable) {
+    return bond_slots<Corotational>(law, a, begin, end, breakable);
+}
+bool has_avx2() {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx2") != 0;
+}
+#else
+template <bool Corotational>
+bool avx2_slots(const BondLaw &law, const BondArrays &a, std::size_t begin, std::size_t end,
+                bool breakable) {
+    return portable_slots<Corotational>(law, a, begin, end, breakable);
+}
+bool has_avx2() {
+    return false;
+}
+#endif
+std::atomic<bool> &avx2_on() {
+    static std::atomic<bool> on{has_avx2()};
+    return on;
+}
+
+} // namespace
+
+bool BondNetwork::use_avx2(bool on) {
+    const bool can = on && has_avx2();
+    avx2_on().store(can, std::memory_order_relaxed);
+    return can;
+}
+
 // The first pass over bonds [begin, end): each bond's force (and, corotational, torques) into
-// its own slots (zeros for a dead bond or one that breaks now).
+// its own slots; then, in the rare step where some break, their events in bond order.
 template <bool Corotational>
 void BondNetwork::bond_forces(const ParticleStore &p, std::size_t begin, std::size_t end,
                               bool breakable, double time, std::vector<CrackEvent> &events) {
+    const BondArrays a{bonds_.data(), p.x.data(), p.z.data(), p.r.data(), cos_a_.data(),
+                       sin_a_.data(), fx_.data(), fz_.data(), tq_.data(), dead_.data()};
+    const bool any = avx2_on().load(std::memory_order_relaxed)
+                         ? avx2_slots<Corotational>(law_, a, begin, end, breakable)
+                         : portable_slots<Corotational>(law_, a, begin, end, breakable);
+    if (!any)
+        return;
     for (std::size_t k = begin; k < end; ++k) {
+        if (dead_[k] != breaks_now)
+            continue;
+        dead_[k] = 1; // no force from the step it breaks on
         const Bond &b = bonds_[k];
-        const BondPull f = pull<Corotational>(p, k, p.x[b.j] - p.x[b.i], p.z[b.j] - p.z[b.i],
-                                              breakable, time, events);
-        fx_[k] = f.fx;
-        fz_[k] = f.fz;
-        if constexpr (Corotational) {
-            tq_[2 * k] = f.ti;
-            tq_[2 * k + 1] = f.tj;
-        }
+        const double bx = p.x[b.j] - p.x[b.i], bz = p.z[b.j] - p.z[b.i];
+        double ti, tj;
+        const BondLaw::Result f =
+            bond_at<Corotational>(law_, b, bx, bz, a.r, a.cos_a, a.sin_a, ti, tj);
+        const double blen = std::sqrt(bx * bx + bz * bz);
+        events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
+                          0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, blen / b.dlen - 1.0,
+                          f.broken});
     }
 }
 

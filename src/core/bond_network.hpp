@@ -56,20 +56,17 @@ struct BondLaw {
         const double en = kcn * stretch;
         // |e_cs|^2 against the strength squared (both sides >= 0): no square root per bond.
         const double es2 = kcs * kcs * (sx * sx + sz * sz);
-        BreakMode mode = BreakMode::none;
-        if (blen >= dcr2 * dlen) {
-            mode = BreakMode::tension; // eq. 14
-        } else {
-            // eq. 15 in compression, eq. 16 in tension. Half the bonds of a packing at rest
-            // are in compression, in no order a branch predictor could learn: the friction
-            // term is masked rather than branched on (c_dem + 0.0 is c_dem).
-            const double friction = std::abs(en) * tan_phi;
-            const std::uint64_t compressed = -static_cast<std::uint64_t>(stretch < 0.0);
-            const double strength =
-                c_dem + std::bit_cast<double>(std::bit_cast<std::uint64_t>(friction) & compressed);
-            if (es2 >= strength * strength)
-                mode = BreakMode::shear;
-        }
+        // Eq. 14, else eq. 15 in compression and eq. 16 in tension, with no branch: half the
+        // bonds of a packing at rest are in compression, in no order a branch predictor could
+        // learn, and a loop of bonds without branches is vectorised (bond_forces). The
+        // friction term is masked (c_dem + 0.0 is c_dem); tension takes precedence.
+        const double friction = std::abs(en) * tan_phi;
+        const std::uint64_t compressed = -static_cast<std::uint64_t>(stretch < 0.0);
+        const double strength =
+            c_dem + std::bit_cast<double>(std::bit_cast<std::uint64_t>(friction) & compressed);
+        const unsigned tension = blen >= dcr2 * dlen;
+        const unsigned shear = es2 >= strength * strength;
+        const auto mode = static_cast<BreakMode>(tension | ((shear & ~tension) << 1U));
         return {fx, fz, en, es2, mode};
     }
 };
@@ -102,12 +99,6 @@ struct CrackEvent {
     double nx, nz;           // unit vector from I to J when it broke: the crack is across it
     double strain;           // |b| / |d| - 1 when it broke: > 0 stretched, < 0 compressed
     BreakMode mode;
-};
-
-// One bond's force on its first disk I (J gets the opposite) and, corotational law, its
-// torques on I and J (N, N m).
-struct BondPull {
-    double fx, fz, ti, tj;
 };
 
 class BondNetwork {
@@ -147,6 +138,12 @@ public:
                               });
     }
 
+    // The bonds' first pass has a version for x86-64 processors with AVX2, which it uses where
+    // the processor has it; it gives the same bits as the other. use_avx2(false) makes every
+    // network use the other (tests, comparisons); use_avx2(true) goes back. Returns whether
+    // the AVX2 version is now in use. Not while a step runs.
+    static bool use_avx2(bool on);
+
     // The intact bonds, sorted by (i, j).
     const std::vector<Bond> &bonds() const {
         compact();
@@ -174,43 +171,6 @@ private:
     // nothing to any sum.
     void compact() const;
     void set_theta_ref(const ParticleStore &p);
-    // Bond k at the relative vector b = (bx, bz) = x_j - x_i: its force and torques, and its
-    // break check. A dead bond, or one that breaks at this state (when `breakable`), gives
-    // zeros; one that breaks is marked dead, and its event goes to `events`.
-    template <bool Corotational>
-    BondPull pull(const ParticleStore &p, std::size_t k, double bx, double bz, bool breakable,
-                  double time, std::vector<CrackEvent> &events) {
-        if (dead_[k])
-            return {0.0, 0.0, 0.0, 0.0};
-        const Bond &b = bonds_[k];
-        BondLaw::Result f;
-        BondPull out{0.0, 0.0, 0.0, 0.0};
-        if constexpr (Corotational) {
-            const double wi = p.r[b.i] / (p.r[b.i] + p.r[b.j]);
-            double dsx, dsz;
-            corotated_neutral(b.dx, b.dz, wi, cos_a_[b.i], sin_a_[b.i], cos_a_[b.j], sin_a_[b.j],
-                              dsx, dsz);
-            f = law_.evaluate(bx, bz, dsx, dsz, b.dlen);
-            // The force acts at the point dividing b in the ratio of the radii: torques
-            // w_i (b x F) on I and w_j (b x F) on J, whose sum balances the couple of the
-            // two forces, so the pair's angular momentum is kept.
-            const double moment = bx * f.fz - bz * f.fx;
-            out.ti = wi * moment;
-            out.tj = (1.0 - wi) * moment;
-        } else {
-            f = law_.evaluate(bx, bz, b.dx, b.dz, b.dlen);
-        }
-        out.fx = f.fx;
-        out.fz = f.fz;
-        if (!breakable || f.broken == BreakMode::none)
-            return out;
-        dead_[k] = 1; // no force from the step it breaks on
-        const double blen = std::sqrt(bx * bx + bz * bz);
-        events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
-                          0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, blen / b.dlen - 1.0,
-                          f.broken});
-        return {0.0, 0.0, 0.0, 0.0};
-    }
     template <bool Corotational>
     void bond_forces(const ParticleStore &p, std::size_t begin, std::size_t end, bool breakable,
                      double time, std::vector<CrackEvent> &events);

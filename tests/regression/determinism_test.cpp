@@ -77,5 +77,19 @@ TEST(Determinism, ResultsAreBitIdenticalForOneTwoThreeAndFiveThreads) {
     }
 }
 
+// The bonds' first pass in its AVX2 version and in its portable one (core/bond_network.cpp):
+// the same states and crack events bit for bit, both bond frames.
+TEST(Determinism, TheBondKernelsWithAndWithoutAvx2GiveTheSameBits) {
+    if (!BondNetwork::use_avx2(true))
+        GTEST_SKIP() << "this processor has no AVX2";
+    for (const char *frame : {"fixed", "corotational"}) {
+        const std::uint64_t vector = run_with(2, frame);
+        ASSERT_FALSE(BondNetwork::use_avx2(false));
+        const std::uint64_t portable = run_with(2, frame);
+        ASSERT_TRUE(BondNetwork::use_avx2(true));
+        EXPECT_EQ(vector, portable) << frame;
+    }
+}
+
 } // namespace
 } // namespace mdem
