@@ -7,10 +7,12 @@
 //       DIR/lammps.data (LAMMPS data file, atom_style sphere) and DIR/in.lammps (the same
 //       case for LAMMPS granular: contact law, walls, floor, gravity, dt, skin);
 //   mdem_bench_case time (--disks N | --packing FILE [--width W]) --kind bonded|unbonded
-//                        --steps S [--after A] [--profile]
+//                        --steps S [--after A] [--profile] [--portable]
 //       steps mdem on the same packing S times from t = 0 (the paper's case b or a: right
 //       wall removed at t = 0) and prints one JSON line: particle-steps per second and what
 //       the window contained (neighbour rebuilds, breaks, contacts and bonds per disk);
+//       --portable: the vectorised loops' portable versions even where AVX2 is
+//       (core/simd.hpp), as on an x86-64 processor without it;
 //   mdem_bench_case roundtrip [--cores A,B]
 //       times a cache line's round trip between two cores (two threads pinned to them hand a
 //       counter to each other) and prints one JSON line: what each line that crosses between
@@ -40,6 +42,7 @@
 //     unbonded LAMMPS granular, the closest it runs here.
 #include "packing.hpp"
 
+#include "core/simd.hpp"
 #include "core/threads.hpp"
 #include "io/assembly_csv.hpp"
 #include "io/atomic_file.hpp"
@@ -225,6 +228,7 @@ int time_steps(const TiledPacking &p, const std::string &kind_s, std::uint64_t s
     j["after"] = after;
     j["seconds"] = sec;
     j["cpu_use"] = cpu / std::max(sec, 1e-12); // below 1: the core was shared
+    j["avx2"] = avx2_in_use();                 // the vectorised loops' AVX2 versions
     j["particle_steps_per_second"] =
         static_cast<double>(n) * static_cast<double>(steps) / std::max(sec, 1e-12);
     j["ns_per_particle_step"] = 1e9 * sec / (static_cast<double>(n) * static_cast<double>(steps));
@@ -381,6 +385,9 @@ int main(int argc, char **argv) {
         ->check(CLI::IsMember({"bonded", "unbonded"}));
     tim->add_option("--steps", steps, "Steps to time")->required()->check(CLI::NonNegativeNumber);
     tim->add_flag("--profile", profile, "Add the time per stage");
+    bool portable = false;
+    tim->add_flag("--portable", portable,
+                  "The vectorised loops' portable versions, even where the processor has AVX2");
     tim->add_option("--after", after,
                     "Untimed steps before the timed ones (the state of a run under way)")
         ->check(CLI::NonNegativeNumber);
@@ -423,6 +430,8 @@ int main(int argc, char **argv) {
         }
         if (sy->parsed())
             return sync_cost();
+        if (portable)
+            use_avx2(false);
         return time_steps(p, kind, steps, profile, after);
     } catch (const BuildError &e) {
         // The scenario refused the disks (a dt above their stability limit): for a packing

@@ -1,9 +1,9 @@
 #include "core/bond_network.hpp"
 
 #include "core/pair_search.hpp"
+#include "core/simd.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
 #include <cstdint>
 #include <numbers>
@@ -82,10 +82,6 @@ struct BondArrays {
 // dead_ of a bond that breaks at this step, until the pass has written its event.
 constexpr std::uint8_t breaks_now = 2;
 
-double masked(double v, std::uint64_t mask) {
-    return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) & mask);
-}
-
 // Bond b at the relative vector (bx, bz) = x_j - x_i: its law (force, break check) and, for
 // the corotational law, its torques ti, tj on I and J.
 template <bool Corotational>
@@ -110,10 +106,12 @@ BondLaw::Result bond_at(const BondLaw &law, const Bond &b, double bx, double bz,
 }
 
 // Bonds [begin, end): each one's force (and torques) into its own slots, zeros for a dead bond
-// and for one that breaks now (breakable), which is marked breaks_now. No branch, so that the
-// loop is vectorised; the slots written are the bonds' own, which nothing the loop reads
-// overlaps. Returns whether any bond breaks now.
-template <bool Corotational>
+// and for one that breaks now (breakable), which is marked breaks_now. Vectorised: with no
+// branch, so that the compiler vectorises the loop, masks keeping what an acting bond's law
+// gives; otherwise (scalar code, faster with branches, which are predicted) dead and breaking
+// bonds skipped. The slots written are the bonds' own, which nothing the loop reads overlaps.
+// Returns whether any bond breaks now.
+template <bool Corotational, bool Vectorised>
 [[gnu::always_inline]] inline bool
 bond_slots(const BondLaw law, const Bond *__restrict bonds, const double *__restrict x,
            const double *__restrict z, const double *__restrict r, const double *__restrict cos_a,
@@ -124,71 +122,55 @@ bond_slots(const BondLaw law, const Bond *__restrict bonds, const double *__rest
     std::uint64_t any = 0;
     for (std::size_t k = begin; k < end; ++k) {
         const Bond &b = bonds[k];
-        double ti, tj;
-        const BondLaw::Result f = bond_at<Corotational>(law, b, x[b.j] - x[b.i], z[b.j] - z[b.i], r,
-                                                        cos_a, sin_a, ti, tj);
         const std::uint64_t was = dead[k];
+        std::uint64_t acts = ~std::uint64_t{0};
+        if constexpr (!Vectorised)
+            if (was != 0)
+                acts = 0;
+        double ti = 0.0, tj = 0.0;
+        BondLaw::Result f{0.0, 0.0, 0.0, 0.0, BreakMode::none};
+        if (Vectorised || acts != 0)
+            f = bond_at<Corotational>(law, b, x[b.j] - x[b.i], z[b.j] - z[b.i], r, cos_a, sin_a, ti,
+                                      tj);
         const std::uint64_t now =
             can & static_cast<std::uint64_t>(f.broken != BreakMode::none) & (was ^ 1U);
-        const std::uint64_t acts = (now | was) - 1U; // all ones for a bond that acts
+        if constexpr (Vectorised) {
+            acts = (now | was) - 1U; // all ones for a bond that acts
+            dead[k] = static_cast<std::uint8_t>(was | (now << 1U));
+        } else if (now != 0) {
+            acts = 0;
+            dead[k] = breaks_now;
+        }
         fx[k] = masked(f.fx, acts);
         fz[k] = masked(f.fz, acts);
         if constexpr (Corotational) {
             tq[2 * k] = masked(ti, acts);
             tq[2 * k + 1] = masked(tj, acts);
         }
-        dead[k] = static_cast<std::uint8_t>(was | (now << 1U));
         any |= now;
     }
     return any != 0;
 }
-template <bool Corotational>
+template <bool Corotational, bool Vectorised>
 [[gnu::always_inline]] inline bool bond_slots(const BondLaw &law, const BondArrays &a,
                                               std::size_t begin, std::size_t end, bool breakable) {
-    return bond_slots<Corotational>(law, a.bonds, a.x, a.z, a.r, a.cos_a, a.sin_a, a.fx, a.fz, a.tq,
-                                    a.dead, begin, end, breakable);
+    return bond_slots<Corotational, Vectorised>(law, a.bonds, a.x, a.z, a.r, a.cos_a, a.sin_a, a.fx,
+                                                a.fz, a.tq, a.dead, begin, end, breakable);
 }
 
-// The kernel, once for any processor and, on x86-64, once for those with AVX2 (4 bonds at a
-// time). Their operations are the same IEEE ones (no fused multiply-add: -ffp-contract=off),
-// so both give the same bits; BondNetwork::use_avx2 chooses.
+// The kernel's two versions (core/simd.hpp).
 template <bool Corotational>
 bool portable_slots(const BondLaw &law, const BondArrays &a, std::size_t begin, std::size_t end,
                     bool breakable) {
-    return bond_slots<Corotational>(law, a, begin, end, breakable);
+    return bond_slots<Corotational, false>(law, a, begin, end, breakable);
 }
-#if defined(__x86_64__)
 template <bool Corotational>
-[[gnu::target("avx2")]] bool avx2_slots(const BondLaw &law, const BondArrays &a, std::size_t begin,
-                                        std::size_t end, bool breakable) {
-    return bond_slots<Corotational>(law, a, begin, end, breakable);
-}
-bool has_avx2() {
-    __builtin_cpu_init();
-    return __builtin_cpu_supports("avx2") != 0;
-}
-#else
-template <bool Corotational>
-bool avx2_slots(const BondLaw &law, const BondArrays &a, std::size_t begin, std::size_t end,
-                bool breakable) {
-    return portable_slots<Corotational>(law, a, begin, end, breakable);
-}
-bool has_avx2() {
-    return false;
-}
-#endif
-std::atomic<bool> &avx2_on() {
-    static std::atomic<bool> on{has_avx2()};
-    return on;
+MDEM_AVX2 bool avx2_slots(const BondLaw &law, const BondArrays &a, std::size_t begin,
+                          std::size_t end, bool breakable) {
+    return bond_slots<Corotational, true>(law, a, begin, end, breakable);
 }
 
 } // namespace
-
-bool BondNetwork::use_avx2(bool on) {
-    const bool can = on && has_avx2();
-    avx2_on().store(can, std::memory_order_relaxed);
-    return can;
-}
 
 // The first pass over bonds [begin, end): each bond's force (and, corotational, torques) into
 // its own slots; then, in the rare step where some break, their events in bond order.
@@ -197,9 +179,8 @@ void BondNetwork::bond_forces(const ParticleStore &p, std::size_t begin, std::si
                               bool breakable, double time, std::vector<CrackEvent> &events) {
     const BondArrays a{bonds_.data(), p.x.data(), p.z.data(), p.r.data(), cos_a_.data(),
                        sin_a_.data(), fx_.data(), fz_.data(), tq_.data(), dead_.data()};
-    const bool any = avx2_on().load(std::memory_order_relaxed)
-                         ? avx2_slots<Corotational>(law_, a, begin, end, breakable)
-                         : portable_slots<Corotational>(law_, a, begin, end, breakable);
+    const bool any = avx2_in_use() ? avx2_slots<Corotational>(law_, a, begin, end, breakable)
+                                   : portable_slots<Corotational>(law_, a, begin, end, breakable);
     if (!any)
         return;
     for (std::size_t k = begin; k < end; ++k) {

@@ -7,8 +7,8 @@
 
 #include "core/incidence.hpp"
 #include "core/particle_store.hpp"
+#include "core/simd.hpp"
 
-#include <bit>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -60,10 +60,7 @@ struct BondLaw {
         // bonds of a packing at rest are in compression, in no order a branch predictor could
         // learn, and a loop of bonds without branches is vectorised (bond_forces). The
         // friction term is masked (c_dem + 0.0 is c_dem); tension takes precedence.
-        const double friction = std::abs(en) * tan_phi;
-        const std::uint64_t compressed = -static_cast<std::uint64_t>(stretch < 0.0);
-        const double strength =
-            c_dem + std::bit_cast<double>(std::bit_cast<std::uint64_t>(friction) & compressed);
+        const double strength = c_dem + masked(std::abs(en) * tan_phi, mask_if(stretch < 0.0));
         const unsigned tension = blen >= dcr2 * dlen;
         const unsigned shear = es2 >= strength * strength;
         const auto mode = static_cast<BreakMode>(tension | ((shear & ~tension) << 1U));
@@ -137,12 +134,6 @@ public:
                                       tq += tq_[2 * std::size_t{k} + s];
                               });
     }
-
-    // The bonds' first pass has a version for x86-64 processors with AVX2, which it uses where
-    // the processor has it; it gives the same bits as the other. use_avx2(false) makes every
-    // network use the other (tests, comparisons); use_avx2(true) goes back. Returns whether
-    // the AVX2 version is now in use. Not while a step runs.
-    static bool use_avx2(bool on);
 
     // The intact bonds, sorted by (i, j).
     const std::vector<Bond> &bonds() const {

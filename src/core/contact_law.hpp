@@ -4,6 +4,8 @@
 // function: no particle storage, no neighbour loop, no I/O.
 #pragma once
 
+#include "core/simd.hpp"
+
 #include <cmath>
 
 namespace mdem {
@@ -45,16 +47,27 @@ struct ContactLaw {
     Force evaluate(double delta, double vn, double vt, double meff, double dt, double &s) const {
         return evaluate_sqrt_meff(delta, vn, vt, std::sqrt(meff), dt, s);
     }
-    // The same with sqrt(meff) given (kept per pair by the caller).
+    // The same with sqrt(meff) given (kept per pair by the caller). Vectorised: both clamps
+    // as selects, with no branch, for a loop of contacts that the compiler vectorises
+    // (World::contact_slots); scalar code runs faster with the branches, which are
+    // predicted. The same bits either way.
+    template <bool Vectorised = false>
     Force evaluate_sqrt_meff(double delta, double vn, double vt, double sq, double dt,
                              double &s) const {
         double fn = kn * delta - 2.0 * zeta * sqrt_kn * sq * vn;
-        if (fn < 0.0)
+        if constexpr (Vectorised)
+            fn = masked(fn, mask_if(!(fn < 0.0)));
+        else if (fn < 0.0)
             fn = 0.0; // no-tension joint
         s += ks * vt * dt;
         double ft = s + 2.0 * zeta * sqrt_ks * sq * vt;
         const double limit = mu * fn;
-        if (std::abs(ft) > limit) { // Coulomb slider: the spring holds the sliding force
+        // Coulomb slider: beyond the limit the spring holds the sliding force.
+        if constexpr (Vectorised) {
+            const std::uint64_t slides = mask_if(std::abs(ft) > limit);
+            ft = select(slides, std::copysign(limit, ft), ft);
+            s = select(slides, ft, s);
+        } else if (std::abs(ft) > limit) {
             ft = std::copysign(limit, ft);
             s = ft;
         }

@@ -1,5 +1,6 @@
 #include "core/world.hpp"
 
+#include "core/simd.hpp"
 #include "core/threads.hpp"
 #include "core/vectors.hpp"
 
@@ -310,43 +311,117 @@ void World::prepare_contacts() {
     size_pair_slots();
 }
 
-template <bool RefreshMasses> void World::contact_slots(std::size_t begin, std::size_t end) {
-    const auto &p = particles;
-    const ContactLaw &law = def_.contact;
-    const double dt = def_.dt;
-    auto &pairs = nlist_.pairs();
+namespace {
+
+// What the contacts' pass reads and writes.
+struct ContactArrays {
+    PairContact *pairs;
+    const double *x, *z, *r, *vx, *vz, *omega, *inv_m;
+    double *sqrt_meff, *fx, *fz, *ft;
+};
+
+// Pairs [begin, end): each one's contact force and torque arm into its own slots (zeros for
+// a pair that does not touch), its tangential history updated: dropped when the pair has
+// separated, kept when both are immovable (grains, driven or lost disks: sqrt(m*) is 0).
+// With RefreshMasses, sqrt(m*) found first. Vectorised: with no branch, so that the compiler
+// vectorises the loop, every pair's law evaluated and masks keeping what a touching pair's
+// gives; otherwise (scalar code, faster with branches) the pairs that do not touch skipped.
+template <bool RefreshMasses, bool Vectorised>
+[[gnu::always_inline]] inline void
+contact_slots_of(const ContactLaw law, const double dt, PairContact *__restrict pairs,
+                 const double *__restrict x, const double *__restrict z, const double *__restrict r,
+                 const double *__restrict vx, const double *__restrict vz,
+                 const double *__restrict omega, const double *__restrict inv_m,
+                 double *__restrict sqrt_meff, double *__restrict fx, double *__restrict fz,
+                 double *__restrict ft, std::size_t begin, std::size_t end) {
     for (std::size_t k = begin; k < end; ++k) {
         PairContact &pc = pairs[k];
         const std::uint32_t i = pc.i, j = pc.j;
-        pair_fx_[k] = pair_fz_[k] = pair_ft_[k] = 0.0;
         if constexpr (RefreshMasses) {
-            const double inv = p.inv_m[i] + p.inv_m[j];
-            pair_sqrt_meff_[k] = inv == 0.0 ? 0.0 : std::sqrt(1.0 / inv);
+            const double inv = inv_m[i] + inv_m[j];
+            sqrt_meff[k] = masked(std::sqrt(1.0 / inv), mask_if(inv != 0.0));
         }
-        const double sq = pair_sqrt_meff_[k];
-        if (sq == 0.0)
-            continue; // two immovable bodies (grains, driven or lost disks): nothing to do
-        const double dx = p.x[j] - p.x[i];
-        const double dz = p.z[j] - p.z[i];
+        const double sq = sqrt_meff[k];
+        const double dx = x[j] - x[i];
+        const double dz = z[j] - z[i];
         const double d2 = dx * dx + dz * dz;
-        const double rs = p.r[i] + p.r[j];
-        if (d2 >= rs * rs || d2 == 0.0) {
-            pc.s = 0.0; // separated: the tangential history is dropped
-            continue;
+        const double rs = r[i] + r[j];
+        const bool separated = d2 >= rs * rs || d2 == 0.0;
+        if constexpr (!Vectorised) {
+            if (sq == 0.0 || separated) {
+                fx[k] = fz[k] = ft[k] = 0.0;
+                if (sq != 0.0)
+                    pc.s = 0.0;
+                continue;
+            }
         }
         const double dist = std::sqrt(d2);
         const Frame f = frame(dx / dist, dz / dist);
         const double delta = rs - dist; // eq. 2
-        const double rvx = p.vx[j] - p.vx[i];
-        const double rvz = p.vz[j] - p.vz[i];
+        const double rvx = vx[j] - vx[i];
+        const double rvz = vz[j] - vz[i];
         const double vn = rvx * f.nx + rvz * f.nz;
-        const double vt = rvx * f.tx + rvz * f.tz - (p.r[i] * p.omega[i] + p.r[j] * p.omega[j]);
-        const ContactLaw::Force cf = law.evaluate_sqrt_meff(delta, vn, vt, sq, dt, pc.s);
+        const double vt = rvx * f.tx + rvz * f.tz - (r[i] * omega[i] + r[j] * omega[j]);
+        double s = pc.s;
+        const ContactLaw::Force cf = law.evaluate_sqrt_meff<Vectorised>(delta, vn, vt, sq, dt, s);
         // Force on i: -fn n + ft t; on j the opposite. Torques r_i ft and r_j ft.
-        pair_fx_[k] = -cf.fn * f.nx + cf.ft * f.tx;
-        pair_fz_[k] = -cf.fn * f.nz + cf.ft * f.tz;
-        pair_ft_[k] = cf.ft;
+        const double cfx = -cf.fn * f.nx + cf.ft * f.tx;
+        const double cfz = -cf.fn * f.nz + cf.ft * f.tz;
+        if constexpr (Vectorised) {
+            const std::uint64_t moves = mask_if(sq != 0.0);
+            const std::uint64_t touches = moves & mask_if(!separated);
+            pc.s = select(touches, s, masked(pc.s, ~moves));
+            fx[k] = masked(cfx, touches);
+            fz[k] = masked(cfz, touches);
+            ft[k] = masked(cf.ft, touches);
+        } else {
+            pc.s = s;
+            fx[k] = cfx;
+            fz[k] = cfz;
+            ft[k] = cf.ft;
+        }
     }
+}
+template <bool RefreshMasses, bool Vectorised>
+[[gnu::always_inline]] inline void contact_slots_of(const ContactLaw &law, double dt,
+                                                    const ContactArrays &a, std::size_t begin,
+                                                    std::size_t end) {
+    contact_slots_of<RefreshMasses, Vectorised>(law, dt, a.pairs, a.x, a.z, a.r, a.vx, a.vz,
+                                                a.omega, a.inv_m, a.sqrt_meff, a.fx, a.fz, a.ft,
+                                                begin, end);
+}
+// Its two versions (core/simd.hpp).
+template <bool RefreshMasses>
+void portable_contact_slots(const ContactLaw &law, double dt, const ContactArrays &a,
+                            std::size_t begin, std::size_t end) {
+    contact_slots_of<RefreshMasses, false>(law, dt, a, begin, end);
+}
+template <bool RefreshMasses>
+MDEM_AVX2 void avx2_contact_slots(const ContactLaw &law, double dt, const ContactArrays &a,
+                                  std::size_t begin, std::size_t end) {
+    contact_slots_of<RefreshMasses, true>(law, dt, a, begin, end);
+}
+
+} // namespace
+
+template <bool RefreshMasses> void World::contact_slots(std::size_t begin, std::size_t end) {
+    auto &p = particles;
+    const ContactArrays a{nlist_.pairs().data(),
+                          p.x.data(),
+                          p.z.data(),
+                          p.r.data(),
+                          p.vx.data(),
+                          p.vz.data(),
+                          p.omega.data(),
+                          p.inv_m.data(),
+                          pair_sqrt_meff_.data(),
+                          pair_fx_.data(),
+                          pair_fz_.data(),
+                          pair_ft_.data()};
+    if (avx2_in_use())
+        avx2_contact_slots<RefreshMasses>(def_.contact, def_.dt, a, begin, end);
+    else
+        portable_contact_slots<RefreshMasses>(def_.contact, def_.dt, a, begin, end);
 }
 
 void World::find_moving() {

@@ -7,7 +7,9 @@
 
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 namespace mdem {
@@ -53,6 +55,30 @@ TEST(ContactLaw, ClampedDampingRatioGivesTheRequestedRestitution) {
     }
     // The textbook ratio, used with the no-tension clamp, rebounds much faster than asked.
     EXPECT_NEAR(restitution_for_damping_ratio(damping_ratio_unclamped(0.2)), 0.32, 0.01);
+}
+
+// The law's two forms, with branches and with selects (for vectorised loops), give the same
+// bits: in tension (the clamp, also at -0.0), in compression, sticking and sliding either way,
+// with a history of either sign.
+TEST(ContactLaw, SelectsGiveTheBitsOfTheBranches) {
+    const ContactLaw law = ContactLaw::make(6e6, 1.5e6, 30.0, 0.3);
+    const auto bits = [](double v) { return std::bit_cast<std::uint64_t>(v); };
+    int slid = 0, clamped = 0;
+    for (double delta : {-0.0, 0.0, 1e-6, 1e-4, 1e-3})
+        for (double vn : {-2.0, -0.1, 0.0, -0.0, 0.1, 2.0, 50.0})
+            for (double vt : {-3.0, -1e-3, 0.0, 1e-3, 3.0})
+                for (double s0 : {-2e3, -10.0, 0.0, -0.0, 10.0, 2e3}) {
+                    double sb = s0, sv = s0;
+                    const auto b = law.evaluate_sqrt_meff<false>(delta, vn, vt, 3.0, 2e-4, sb);
+                    const auto v = law.evaluate_sqrt_meff<true>(delta, vn, vt, 3.0, 2e-4, sv);
+                    EXPECT_EQ(bits(b.fn), bits(v.fn)) << delta << " " << vn;
+                    EXPECT_EQ(bits(b.ft), bits(v.ft)) << delta << " " << vn << " " << vt;
+                    EXPECT_EQ(bits(sb), bits(sv)) << delta << " " << vn << " " << vt << " " << s0;
+                    slid += std::abs(b.ft) < std::abs(s0 + law.ks * vt * 2e-4) ? 1 : 0;
+                    clamped += b.fn == 0.0 && delta > 0.0 ? 1 : 0;
+                }
+    EXPECT_GT(slid, 0);
+    EXPECT_GT(clamped, 0);
 }
 
 TEST(Collision, UndampedHeadOnContactLastsPiSqrtMeffOverKn) {

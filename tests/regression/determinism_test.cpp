@@ -3,6 +3,7 @@
 // every parallel loop of the core to run threaded, with contacts, bonds breaking, walls and
 // base shaking. Five threads on a machine of fewer cores take turns, so their times and with
 // them the cuts between their ranges of disks (core/work_split.hpp) move from step to step.
+#include "core/simd.hpp"
 #include "core/threads.hpp"
 #include "scenario/builder.hpp"
 
@@ -77,16 +78,17 @@ TEST(Determinism, ResultsAreBitIdenticalForOneTwoThreeAndFiveThreads) {
     }
 }
 
-// The bonds' first pass in its AVX2 version and in its portable one (core/bond_network.cpp):
+// The vectorised loops (the contacts' and the bonds' first passes) in their AVX2 versions and
+// in their portable ones (core/simd.hpp):
 // the same states and crack events bit for bit, both bond frames.
-TEST(Determinism, TheBondKernelsWithAndWithoutAvx2GiveTheSameBits) {
-    if (!BondNetwork::use_avx2(true))
+TEST(Determinism, TheVectorisedLoopsWithAndWithoutAvx2GiveTheSameBits) {
+    if (!use_avx2(true))
         GTEST_SKIP() << "this processor has no AVX2";
     for (const char *frame : {"fixed", "corotational"}) {
         const std::uint64_t vector = run_with(2, frame);
-        ASSERT_FALSE(BondNetwork::use_avx2(false));
+        ASSERT_FALSE(use_avx2(false));
         const std::uint64_t portable = run_with(2, frame);
-        ASSERT_TRUE(BondNetwork::use_avx2(true));
+        ASSERT_TRUE(use_avx2(true));
         EXPECT_EQ(vector, portable) << frame;
     }
 }
