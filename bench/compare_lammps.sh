@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # mdem side by side with LAMMPS granular on the same packing (bench/README.md).
 #
-# For 2e4 and 2e5 disks: builds the benchmark cliff (bench/packing.hpp: the deposited cliff
+# For 2e4 and 2e5 disks: builds the benchmark packing (bench/packing.hpp: the deposited strip
 # tiled side by side) with mdem_bench_case, exports it as a LAMMPS data file with a LAMMPS
 # input of the same case (pair_style gran/hooke/history and fix wall/gran with mdem's k_n,
 # k_s, damping and friction, the rough floor frozen, gravity, dt = 2e-4 s, skin 0.025 m,
@@ -165,7 +165,7 @@ best = {k: max(x["particle_steps_per_second"] for x in v) for k, v in groups.ite
 L = ["# mdem and LAMMPS granular on the same packing", "",
      f"- date: {started}; {version}; LAMMPS {lmp_version} (Debian)",
      f"- CPU: {cpu}; 1-process runs pinned to core {core}; load average at the start: {load}",
-     ("- packing: the deposited cliff (examples/cliff_packing.csv) tiled side by side; right wall removed at t = 0;"
+     ("- packing: the deposited strip (bench/strip_packing.toml, 19758 disks) tiled side by side; right wall removed at t = 0;"
       if not packing_file else f"- packing: {packing_file} (MDEM_BENCH_PACKING); right wall removed at t = 0;"),
      "  Table 1's contact law, rough floor, gravity, dt = 2e-4 s, skin 0.025 m; both codes step the same disks",
      "  from rest for the same number of steps (bench/export_lammps.cpp: how the LAMMPS case is matched)",

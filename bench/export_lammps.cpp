@@ -13,6 +13,9 @@
 //       the window contained (neighbour rebuilds, breaks, contacts and bonds per disk);
 //       --portable: the vectorised loops' portable versions even where AVX2 is
 //       (core/simd.hpp), as on an x86-64 processor without it;
+//   mdem_bench_case tile
+//       makes the benchmark's strip if it is not made yet (packing.hpp: deposited once, on
+//       all threads, about half a minute on two cores) and prints its file's path;
 //   mdem_bench_case roundtrip [--cores A,B]
 //       times a cache line's round trip between two cores (two threads pinned to them hand a
 //       counter to each other) and prints one JSON line: what each line that crosses between
@@ -391,6 +394,8 @@ int main(int argc, char **argv) {
     tim->add_option("--after", after,
                     "Untimed steps before the timed ones (the state of a run under way)")
         ->check(CLI::NonNegativeNumber);
+    auto *tile = cli.add_subcommand(
+        "tile", "Make the benchmark's deposited strip if it is not made yet; print its file");
     std::vector<int> cores{0, 1};
     auto *rt = cli.add_subcommand("roundtrip", "Time a cache line's round trip between two cores");
     rt->add_option("--cores", cores, "The two cores")
@@ -430,6 +435,11 @@ int main(int argc, char **argv) {
         }
         if (sy->parsed())
             return sync_cost();
+        if (tile->parsed()) {
+            const Assembly strip = bench_tile();
+            std::cout << tile_file().string() << "\n";
+            return strip.size() > 0 ? 0 : 1;
+        }
         if (portable)
             use_avx2(false);
         return time_steps(p, kind, steps, profile, after);

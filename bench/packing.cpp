@@ -1,6 +1,8 @@
 #include "packing.hpp"
 
 #include "io/assembly_csv.hpp"
+#include "io/atomic_file.hpp"
+#include "mdem/version.hpp"
 #include "scenario/builder.hpp"
 #include "scenario/scenario_loader.hpp"
 
@@ -10,10 +12,14 @@
 #include <cstdlib>
 #include <numeric>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #ifndef MDEM_SOURCE_DIR
 #define MDEM_SOURCE_DIR "."
+#endif
+#ifndef MDEM_BENCH_DIR
+#define MDEM_BENCH_DIR "."
 #endif
 
 namespace mdem::bench {
@@ -24,16 +30,41 @@ std::filesystem::path examples_dir() {
     return std::filesystem::path(MDEM_SOURCE_DIR) / "examples";
 }
 
-TiledPacking tile_cliff(const Assembly &tile, std::size_t n) {
+std::filesystem::path tile_file() {
+    if (const char *env = std::getenv("MDEM_BENCH_TILE"); env != nullptr && *env != '\0')
+        return env;
+    return std::filesystem::path(MDEM_BENCH_DIR) / "strip_tile.csv";
+}
+
+Assembly bench_tile() {
+    const auto file = tile_file();
+    if (std::filesystem::exists(file))
+        return read_assembly_csv(file);
+    const auto recipe = std::filesystem::path(MDEM_SOURCE_DIR) / "bench" / "strip_packing.toml";
+    std::fprintf(stderr,
+                 "mdem bench: depositing the benchmark's strip (%s) once, about half a minute on "
+                 "two cores, into %s\n",
+                 recipe.c_str(), file.c_str());
+    const Scenario s = load_scenario(recipe.string(), {});
+    const Assembly a = make_assembly(s);
+    AtomicFileWriter out(file);
+    out.write("# mdem " + std::string(mdem::version) + " packing of " + recipe.string() + "\n");
+    write_assembly_csv(out, a);
+    out.commit();
+    // As read back, so that this run steps the disks later runs will.
+    return read_assembly_csv(file);
+}
+
+TiledPacking tile_strip(const Assembly &tile, double width, std::size_t n) {
     if (tile.size() == 0 || n == 0)
-        throw std::invalid_argument("tile_cliff: empty tile or no disks requested");
+        throw std::invalid_argument("tile_strip: empty tile or no disks requested");
     TiledPacking out;
     out.tile_disks = tile.size();
     out.tiles = (n + tile.size() - 1) / tile.size();
     Assembly all;
     for (std::size_t k = 0; k < out.tiles; ++k)
         for (std::size_t i = 0; i < tile.size(); ++i)
-            all.add(tile.x[i] + static_cast<double>(k) * tile_width, tile.z[i], tile.r[i]);
+            all.add(tile.x[i] + static_cast<double>(k) * width, tile.z[i], tile.r[i]);
     // The n whose right edges are leftmost: whole tiles, the last one cut by a vertical face.
     std::vector<std::size_t> order(all.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
@@ -52,7 +83,7 @@ TiledPacking tile_cliff(const Assembly &tile, std::size_t n) {
     }
     // Whole tiles keep the tile's box (their last disks press into its wall by their overlap).
     if (n % tile.size() == 0)
-        out.width = static_cast<double>(out.tiles) * tile_width;
+        out.width = static_cast<double>(out.tiles) * width;
     return out;
 }
 
@@ -72,9 +103,8 @@ Scenario bench_scenario(StepKind kind, double width) {
 }
 
 TiledPacking bench_packing(std::size_t n) {
-    const auto file = examples_dir() / "cliff_packing.csv";
-    TiledPacking p = tile_cliff(read_assembly_csv(file), n);
-    p.source = file.string() + " tiled";
+    TiledPacking p = tile_strip(bench_tile(), tile_width, n);
+    p.source = tile_file().string() + " tiled";
     return p;
 }
 

@@ -1,14 +1,23 @@
-// The dense packings of the benchmarks: the paper's cliff at any size. Shared by the step
-// benchmark (step_benchmark.cpp) and the LAMMPS comparison (export_lammps.cpp), so that both
-// step exactly the same disks.
+// The dense packings of the benchmarks: the paper's cross-section at any size. Shared by the
+// step benchmark (step_benchmark.cpp) and the LAMMPS comparison (export_lammps.cpp), so that
+// both step exactly the same disks.
 //
-// The choice: the deposited 10 m x 3 m cliff (examples/cliff_packing.csv, 772 disks of Table
-// 1's radii, settled on the rough floor) tiled side by side, with no relaxation: a long cliff
-// of the paper's cross-section, N / 772 of them in a row, the right wall (removed at t = 0)
-// after the last. Every disk keeps the contacts, the coordination (1.85 disk contacts and 2.5
-// bonds per disk) and the stresses of a real deposited packing at rest; two tiles meet along
-// the flat faces that stood against the box walls, as the disks touched those walls. A 1e6-disk
-// packing by gravity deposition (mdem pack) would take hours.
+// The choice: a strip of the paper's cross-section deposited by gravity in one piece
+// (bench/strip_packing.toml: Table 1's disks, settled on the rough floor in a box 260 m wide
+// and trimmed to 3 m; 19758 disks), tiled side by side with no relaxation: N / 19758 strips in
+// a row, cut to N disks by a vertical face, the right wall (removed at t = 0) after the last.
+// Every disk keeps the contacts, the coordination (1.94 disk contacts and 2.5 bonds per disk)
+// and the stresses of a real deposited packing at rest; two strips meet along the flat faces
+// that stood against the box walls, as the disks touched those walls. The strip is deposited
+// once (about 30 s on two cores) and kept in a file (tile_file()). A 1e6-disk packing by
+// gravity deposition would take about half an hour.
+//
+// Why not the paper's own 10 m cliff (examples/cliff_packing.csv, 772 disks) tiled, as until
+// December 2026: along each band of the storage order its disks, pairs and contacts repeat
+// every 10 m (about 55 disks), and a processor's branch predictor learns the step's
+// data-dependent branches and loop lengths; that packing stepped 1.5 to 2 times as fast as the
+// same strip deposited in one piece, and LAMMPS 1.1 to 1.5 times (bench/README.md, "A packing
+// without repetition"). The strip repeats every 260 m, about 1400 disks to a band.
 //
 // Rejected, after trying them:
 //  - Tiles on top of each other too, for the cliff's aspect ratio (width ~ sqrt(N)): the seams
@@ -22,10 +31,10 @@
 //  - A hexagonal lattice with jittered radii: with Table 1's spread half its pairs overlap by
 //    centimetres and the other half do not touch; it is not a deposited soil.
 //
-// The strip keeps the cliff's per-disk work in the bulk; what grows with N is the size of the
-// arrays (caches) and the cost of the global passes (neighbour rebuilds, bond compaction),
-// triggered by the moving front as in the paper's run. The floor runs 20 m beyond the right
-// wall, as in the paper (the runout of the 3 m front does not grow with N).
+// The strip keeps the cross-section's per-disk work in the bulk; what grows with N is the size
+// of the arrays (caches) and the cost of the global passes (neighbour rebuilds, bond
+// compaction), triggered by the moving front as in the paper's run. The floor runs 20 m beyond
+// the right wall, as in the paper (the runout of the 3 m front does not grow with N).
 //
 // Storage order: as a gravity deposition of this size would leave it, row-major in bands of
 // 2.1 r_max (the deposition grid of the builder), left to right within a band.
@@ -42,13 +51,13 @@
 
 namespace mdem::bench {
 
-// The tile: the cliff packing and its box width.
-inline constexpr double tile_width = 10.0; // m
+// The tile's box width: the strip of bench/strip_packing.toml.
+inline constexpr double tile_width = 260.0; // m
 // The floor beyond the right wall (m), the paper's.
 inline constexpr double floor_length = 20.0;
 
-// Where the examples are (examples/cliff_packing.csv, cliff_modified.toml,
-// cliff_conventional.toml): $MDEM_EXAMPLES if set, else the source tree's examples/.
+// Where the examples are (examples/cliff_modified.toml, cliff_conventional.toml,
+// cliff_packing.csv): $MDEM_EXAMPLES if set, else the source tree's examples/.
 std::filesystem::path examples_dir();
 
 struct TiledPacking {
@@ -60,10 +69,18 @@ struct TiledPacking {
     std::string source;         // where the disks came from (the tile's or the packing's file)
 };
 
-// Tiles `tile` (deposited in a box [0, tile_width], on the rough floor) side by side to
-// exactly n disks: the n whose right edges are leftmost; the right wall stands at the
-// rightmost edge.
-TiledPacking tile_cliff(const Assembly &tile, std::size_t n);
+// The file that keeps the deposited strip: $MDEM_BENCH_TILE if set, else strip_tile.csv in
+// the build's bench directory.
+std::filesystem::path tile_file();
+// The strip: read from tile_file(), or, when that does not exist, deposited by the recipe of
+// bench/strip_packing.toml (on all threads; a line on stderr says so) and written there
+// atomically first. Throws what the scenario and the file's reader and writer throw.
+Assembly bench_tile();
+
+// Tiles `tile` (deposited in a box [0, width], on the rough floor) side by side to exactly n
+// disks: the n whose right edges are leftmost; the right wall stands at the rightmost edge
+// (at the tiles' box when n is whole tiles).
+TiledPacking tile_strip(const Assembly &tile, double width, std::size_t n);
 
 enum class StepKind : std::uint8_t {
     bonded,   // the paper's case b: bonds (Table 1, DCR2 = 1.02), right wall removed at t = 0
@@ -76,7 +93,7 @@ const char *kind_name(StepKind k);
 // it. Table 1 everywhere else; dt = 2e-4 s.
 Scenario bench_scenario(StepKind kind, double width);
 
-// The benchmark packing of n disks: examples/cliff_packing.csv tiled to n.
+// The benchmark packing of n disks: bench_tile() tiled to n.
 TiledPacking bench_packing(std::size_t n);
 
 // A packing read from an assembly CSV (as `mdem pack` writes it), in a box `width` wide (the

@@ -46,6 +46,9 @@ if [ "${MDEM_BENCH_TABLE_ONLY:-0}" != 1 ]; then
 common=(--benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true
         --benchmark_out_format=json --benchmark_counters_tabular=false)
 
+# The benchmark's packing, the deposited strip (bench/packing.hpp), made once on all cores if
+# it is not made yet, before the pinned runs read it.
+echo "== the benchmark's strip: $("$tool" tile)"
 echo "== one thread, pinned to core $core"
 taskset -c "$core" "$bench" --benchmark_filter="/disks:($sizes)/nthreads:1/" "${common[@]}" \
     --benchmark_out="$results/step_1thread.json"
@@ -158,8 +161,9 @@ L.append("")
 L.append(f"- date: {started}; {version}")
 L.append(f"- CPU: {cpu}, {cores} cores; one-thread runs pinned to core {core} (taskset)")
 L.append(f"- load average when the run started: {load} (other work on the machine slows the numbers)")
-L.append("- packing: the deposited cliff (examples/cliff_packing.csv, 772 disks, 10 m x 3 m) tiled side by side")
-L.append("  to N disks; Table 1, dt = 2e-4 s; right wall removed at t = 0 (bench/packing.hpp)")
+L.append("- packing: a strip of the paper's cross-section deposited by gravity in one piece (bench/strip_packing.toml:")
+L.append("  260 m x 3 m, 19758 disks) tiled side by side to N disks; Table 1, dt = 2e-4 s; right wall removed at")
+L.append("  t = 0 (bench/packing.hpp)")
 L.append("- each row: the median of the repetitions of 200-step windows after a 0.1 s warm-up")
 L.append("  (bench/step_benchmark.cpp); cv = coefficient of variation over the repetitions; CPU/wall below")
 L.append("  100 % means the core was shared with other work (the rate is low by about that factor)")

@@ -1,5 +1,5 @@
-// The step benchmark: particle-steps per second of World::step on the paper's cliff at
-// 1e3 to 1e6 disks (packing.hpp: the deposited cliff tiled side by side), for
+// The step benchmark: particle-steps per second of World::step on the paper's cross-section at
+// 1e3 to 1e6 disks (packing.hpp: a deposited strip tiled side by side), for
 //   BM_BondedStep   the full modified-DEM step of the paper's case b: contacts, bonds with
 //                   breakage on (Table 1, DCR2 = 1.02), walls, gravity, integration and
 //                   neighbour upkeep; the right wall removed at t = 0;
@@ -12,8 +12,8 @@
 //   items_per_second    particle-steps per second (mobile disks x steps / wall time)
 //   bytes_per_disk      heap owned by the world after a window (particles, neighbour and bond
 //                       lists, their scratch), counted by the replaced operator new, / disks
-//   contacts_per_disk   disk-disk contacts at the start of the window (the cliff: 1.9)
-//   bonds_per_disk      intact bonds at the start of the window (the cliff: 2.5 at t = 0)
+//   contacts_per_disk   disk-disk contacts at the start of the window (the strip: 1.9)
+//   bonds_per_disk      intact bonds at the start of the window (the strip: 2.5 at t = 0)
 //   rebuilds_per_kstep  neighbour-list rebuilds per 1000 steps in the window
 //   breaks_per_step     bonds broken per step in the window
 //   pct_<stage>         share of the step in each stage (World::profiling, a separate
@@ -297,7 +297,8 @@ int main(int argc, char **argv) {
         return 1;
     benchmark::AddCustomContext("window_steps", std::to_string(window_steps));
     benchmark::AddCustomContext("warmup_steps", std::to_string(warmup_steps));
-    benchmark::AddCustomContext("packing", "examples/cliff_packing.csv tiled side by side");
+    benchmark::AddCustomContext("packing",
+                                mdem::bench::tile_file().string() + " tiled side by side");
     benchmark::RunSpecifiedBenchmarks();
     benchmark::Shutdown();
     return 0;

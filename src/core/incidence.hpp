@@ -20,6 +20,55 @@
 
 namespace mdem {
 
+// Lists of 32-bit entries, one a disk, with no loop whose length varies from disk to disk:
+// Width entries a disk, padded with a given entry, and a disk with more has the rest in a list
+// of its own.
+template <std::size_t Width> class PaddedLists {
+public:
+    static constexpr std::size_t width = Width;
+    // For n disks: disk i's entries are the count(i) that fill(i, put) puts, in order;
+    // `pad` fills the rest of a disk's Width.
+    template <class Count, class Fill>
+    void build(std::size_t n, std::uint32_t pad, int threads, Count &&count, Fill &&fill) {
+        pad_.resize(Width * n);
+        over_start_.resize(n + 1);
+        std::uint32_t at = 0; // each disk's entries past the width
+        for (std::size_t i = 0; i < n; ++i) {
+            over_start_[i] = at;
+            at += std::max(count(i), std::uint32_t{Width}) - std::uint32_t{Width};
+        }
+        over_start_[n] = at;
+        over_.resize(at);
+        in_ranges(threads, n, [&](std::size_t a, std::size_t b, std::size_t) {
+            for (std::size_t i = a; i < b; ++i) {
+                std::uint32_t *e = pad_.data() + Width * i;
+                std::uint32_t *o = over_.data() + over_start_[i];
+                std::size_t m = 0;
+                fill(i, [&](std::uint32_t v) {
+                    if (m < Width)
+                        e[m] = v;
+                    else
+                        o[m - Width] = v;
+                    ++m;
+                });
+                for (; m < Width; ++m)
+                    e[m] = pad;
+            }
+        });
+    }
+    // term(e) for each of disk i's Width entries, then for each past them.
+    template <class Term> void visit(std::size_t i, Term &&term) const {
+        const std::uint32_t *e = pad_.data() + Width * i;
+        for (std::size_t m = 0; m < Width; ++m)
+            term(e[m]);
+        for (std::uint32_t o = over_start_[i]; o < over_start_[i + 1]; ++o)
+            term(over_[o]);
+    }
+
+private:
+    std::vector<std::uint32_t> pad_, over_start_, over_;
+};
+
 class Incidence {
 public:
     // Builds the table for n disks from `count` pairs whose disks are first(k) < second(k),
@@ -194,12 +243,20 @@ public:
             fz += std::bit_cast<double>(std::bit_cast<std::uint64_t>(pair_fz[k]) ^ flip);
             more(k, s);
         };
-        const std::uint32_t *e = pad_.data() + padded_width * i;
-        for (std::size_t m = 0; m < padded_width; ++m)
-            term(e[m]);
-        for (std::uint32_t o = over_start_[i]; o < over_start_[i + 1]; ++o)
-            term(over_[o]);
+        padded_lists_.visit(i, term);
     }
+    // Disk i's pairs: how many, and put(e) for each in the order of add_forces, e = k for a
+    // pair k it is the first disk of and k | 2^31 for one it is the second disk of.
+    std::uint32_t entries(std::size_t i) const {
+        return (second_start_[i + 1] - second_start_[i]) + (first_start_[i + 1] - first_start_[i]);
+    }
+    template <class Put> void each_entry(std::size_t i, Put &&put) const {
+        for (std::uint32_t q = second_start_[i]; q < second_start_[i + 1]; ++q)
+            put(second_[q] | second_role);
+        for (std::uint32_t k = first_start_[i]; k < first_start_[i + 1]; ++k)
+            put(k);
+    }
+    static constexpr std::uint32_t second_role = std::uint32_t{1} << 31;
     // The first pair whose first disk is i or after (i <= n).
     std::size_t first_pair_of(std::size_t i) const {
         return first_start_[i];
@@ -213,49 +270,19 @@ private:
     std::vector<std::uint32_t> second_start_; // disk i is second of second_[second_start_[i] ..]
     std::vector<std::uint32_t> second_;
     std::vector<std::uint32_t> fill_; // scratch of the serial build
-    // The padded table: padded_width entries a disk, then over_ from over_start_[i]; an
-    // entry is k, with the top bit set when the disk is the pair's second.
+    // The padded lists of add_forces_padded: each_entry's entries, padded with pair `count`.
     static constexpr std::uint32_t index_mask = 0x7fffffffU;
-    std::vector<std::uint32_t> pad_, over_start_, over_;
+    PaddedLists<padded_width> padded_lists_;
     bool padded_ = false; // built (asked for, and fewer than 2^31 pairs)
     // Builds the padded table from the table just built, on `threads` ranges of disks.
     void build_padded(int threads) {
         const std::size_t n = second_start_.size() - 1, count = second_.size();
         if (count >= index_mask)
             return; // not padded: add_forces
-        const auto zero = static_cast<std::uint32_t>(count);
-        pad_.resize(padded_width * n);
-        over_start_.resize(n + 1);
-        // Each disk's entries past the width, from the table's starts.
-        std::uint32_t at = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            over_start_[i] = at;
-            const std::uint32_t entries =
-                (second_start_[i + 1] - second_start_[i]) + (first_start_[i + 1] - first_start_[i]);
-            at += std::max(entries, std::uint32_t{padded_width}) - std::uint32_t{padded_width};
-        }
-        over_start_[n] = at;
-        over_.resize(at);
-        in_ranges(threads, n, [&](std::size_t a, std::size_t b, std::size_t) {
-            for (std::size_t i = a; i < b; ++i) {
-                std::uint32_t *e = pad_.data() + padded_width * i;
-                std::uint32_t *o = over_.data() + over_start_[i];
-                std::size_t m = 0;
-                const auto put = [&](std::uint32_t v) {
-                    if (m < padded_width)
-                        e[m] = v;
-                    else
-                        o[m - padded_width] = v;
-                    ++m;
-                };
-                for (std::uint32_t q = second_start_[i]; q < second_start_[i + 1]; ++q)
-                    put(second_[q] | (std::uint32_t{1} << 31));
-                for (std::uint32_t k = first_start_[i]; k < first_start_[i + 1]; ++k)
-                    put(k);
-                for (; m < padded_width; ++m)
-                    e[m] = zero;
-            }
-        });
+        padded_lists_.build(
+            n, static_cast<std::uint32_t>(count), threads,
+            [&](std::size_t i) { return entries(i); },
+            [&](std::size_t i, auto &&put) { each_entry(i, put); });
         padded_ = true; // complete
     }
     // Scratch of the threaded build, per range (a line of its own for its thread's writes):
