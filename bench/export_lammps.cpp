@@ -1,7 +1,7 @@
 // mdem_bench_case: the mdem side of the LAMMPS comparison (compare_lammps.sh).
 //
 //   mdem_bench_case prepare (--disks N | --packing FILE [--width W]) --out DIR
-//       builds the benchmark packing of N disks (packing.hpp: the deposited cliff tiled side
+//       builds the benchmark packing of N disks (packing.hpp: the deposited strip tiled side
 //       by side), or reads FILE (an assembly CSV, as `mdem pack` writes it; its box W wide,
 //       by default to its rightmost disk edge), and writes DIR/case.json (box, counts),
 //       DIR/lammps.data (LAMMPS data file, atom_style sphere) and DIR/in.lammps (the same
