@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -36,11 +37,39 @@ std::filesystem::path tile_file() {
     return std::filesystem::path(MDEM_BENCH_DIR) / "strip_tile.csv";
 }
 
+namespace {
+
+// The first line of the strip's file: the recipe it was deposited by, and a hash of the
+// recipe's text (FNV-1a), so that a changed recipe is deposited anew.
+std::string tile_header(const std::filesystem::path &recipe) {
+    std::ifstream in(recipe, std::ios::binary);
+    if (!in)
+        throw IoError(recipe.string() + ": cannot be read");
+    std::uint64_t h = 1469598103934665603ULL;
+    for (char c; in.get(c);) {
+        h ^= static_cast<unsigned char>(c);
+        h *= 1099511628211ULL;
+    }
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+    return "# mdem benchmark strip: " + recipe.string() + " " + hex;
+}
+
+std::string first_line(const std::filesystem::path &file) {
+    std::ifstream in(file);
+    std::string line;
+    std::getline(in, line);
+    return line;
+}
+
+} // namespace
+
 Assembly bench_tile() {
     const auto file = tile_file();
-    if (std::filesystem::exists(file))
-        return read_assembly_csv(file);
     const auto recipe = std::filesystem::path(MDEM_SOURCE_DIR) / "bench" / "strip_packing.toml";
+    const std::string header = tile_header(recipe);
+    if (std::filesystem::exists(file) && first_line(file) == header)
+        return read_assembly_csv(file);
     std::fprintf(stderr,
                  "mdem bench: depositing the benchmark's strip (%s) once, about half a minute on "
                  "two cores, into %s\n",
@@ -48,7 +77,7 @@ Assembly bench_tile() {
     const Scenario s = load_scenario(recipe.string(), {});
     const Assembly a = make_assembly(s);
     AtomicFileWriter out(file);
-    out.write("# mdem " + std::string(mdem::version) + " packing of " + recipe.string() + "\n");
+    out.write(header + "\n");
     write_assembly_csv(out, a);
     out.commit();
     // As read back, so that this run steps the disks later runs will.

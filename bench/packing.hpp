@@ -72,9 +72,11 @@ struct TiledPacking {
 // The file that keeps the deposited strip: $MDEM_BENCH_TILE if set, else strip_tile.csv in
 // the build's bench directory.
 std::filesystem::path tile_file();
-// The strip: read from tile_file(), or, when that does not exist, deposited by the recipe of
-// bench/strip_packing.toml (on all threads; a line on stderr says so) and written there
-// atomically first. Throws what the scenario and the file's reader and writer throw.
+// The strip: read from tile_file(), or, when that does not exist or was not deposited by the
+// recipe as it stands (its first line names bench/strip_packing.toml and a hash of its text),
+// deposited by that recipe (on all threads; a line on stderr says so) and written there
+// atomically first. A change to the deposition's code is not seen: delete the file to
+// deposit it anew. Throws what the scenario and the file's reader and writer throw.
 Assembly bench_tile();
 
 // Tiles `tile` (deposited in a box [0, width], on the rough floor) side by side to exactly n

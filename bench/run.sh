@@ -48,7 +48,8 @@ common=(--benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true
 
 # The benchmark's packing, the deposited strip (bench/packing.hpp), made once on all cores if
 # it is not made yet, before the pinned runs read it.
-echo "== the benchmark's strip: $("$tool" tile)"
+tile="$("$tool" tile)"
+echo "== the benchmark's strip: $tile"
 echo "== one thread, pinned to core $core"
 taskset -c "$core" "$bench" --benchmark_filter="/disks:($sizes)/nthreads:1/" "${common[@]}" \
     --benchmark_out="$results/step_1thread.json"

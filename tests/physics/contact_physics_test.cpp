@@ -74,7 +74,8 @@ TEST(ContactLaw, SelectsGiveTheBitsOfTheBranches) {
                     EXPECT_EQ(bits(b.fn), bits(v.fn)) << delta << " " << vn;
                     EXPECT_EQ(bits(b.ft), bits(v.ft)) << delta << " " << vn << " " << vt;
                     EXPECT_EQ(bits(sb), bits(sv)) << delta << " " << vn << " " << vt << " " << s0;
-                    slid += std::abs(b.ft) < std::abs(s0 + law.ks * vt * 2e-4) ? 1 : 0;
+                    // Sliding resets the spring to the slider's force.
+                    slid += sb != s0 + law.ks * vt * 2e-4 ? 1 : 0;
                     clamped += b.fn == 0.0 && delta > 0.0 ? 1 : 0;
                 }
     EXPECT_GT(slid, 0);
