@@ -135,7 +135,7 @@ bond_slots(const BondLaw law, const Bond *__restrict bonds, const double *__rest
         const std::uint64_t now =
             can & static_cast<std::uint64_t>(f.broken != BreakMode::none) & (was ^ 1U);
         if constexpr (Vectorised) {
-            acts = (now | was) - 1U; // all ones for a bond that acts
+            acts = mask_if((now | was) == 0); // all ones for a bond that acts
             dead[k] = static_cast<std::uint8_t>(was | (now << 1U));
         } else if (now != 0) {
             acts = 0;
