@@ -2,6 +2,7 @@
 
 #include "io/assembly_csv.hpp"
 #include "io/atomic_file.hpp"
+#include "io/fnv1a.hpp"
 #include "mdem/version.hpp"
 #include "scenario/builder.hpp"
 #include "scenario/scenario_loader.hpp"
@@ -11,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -45,11 +47,9 @@ std::string tile_header(const std::filesystem::path &recipe) {
     std::ifstream in(recipe, std::ios::binary);
     if (!in)
         throw IoError(recipe.string() + ": cannot be read");
-    std::uint64_t h = 1469598103934665603ULL;
-    for (char c; in.get(c);) {
-        h ^= static_cast<unsigned char>(c);
-        h *= 1099511628211ULL;
-    }
+    Fnv1a hash;
+    hash.add(std::string(std::istreambuf_iterator<char>(in), {}));
+    const std::uint64_t h = hash.value();
     char hex[17];
     std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
     return "# mdem benchmark strip: " + recipe.string() + " " + hex;

@@ -4,7 +4,6 @@
 #include "core/simd.hpp"
 
 #include <algorithm>
-#include <bit>
 #include <cstdint>
 #include <numbers>
 

@@ -25,7 +25,6 @@ namespace mdem {
 // of its own.
 template <std::size_t Width> class PaddedLists {
 public:
-    static constexpr std::size_t width = Width;
     // For n disks: disk i's entries are the count(i) that fill(i, put) puts, in order;
     // `pad` fills the rest of a disk's Width.
     template <class Count, class Fill>
@@ -245,18 +244,6 @@ public:
         };
         padded_lists_.visit(i, term);
     }
-    // Disk i's pairs: how many, and put(e) for each in the order of add_forces, e = k for a
-    // pair k it is the first disk of and k | 2^31 for one it is the second disk of.
-    std::uint32_t entries(std::size_t i) const {
-        return (second_start_[i + 1] - second_start_[i]) + (first_start_[i + 1] - first_start_[i]);
-    }
-    template <class Put> void each_entry(std::size_t i, Put &&put) const {
-        for (std::uint32_t q = second_start_[i]; q < second_start_[i + 1]; ++q)
-            put(second_[q] | second_role);
-        for (std::uint32_t k = first_start_[i]; k < first_start_[i + 1]; ++k)
-            put(k);
-    }
-    static constexpr std::uint32_t second_role = std::uint32_t{1} << 31;
     // The first pair whose first disk is i or after (i <= n).
     std::size_t first_pair_of(std::size_t i) const {
         return first_start_[i];
@@ -270,8 +257,20 @@ private:
     std::vector<std::uint32_t> second_start_; // disk i is second of second_[second_start_[i] ..]
     std::vector<std::uint32_t> second_;
     std::vector<std::uint32_t> fill_; // scratch of the serial build
+    // Disk i's pairs: how many, and put(e) for each in the order of add_forces, e = k for a
+    // pair k it is the first disk of and k | 2^31 for one it is the second disk of.
+    std::uint32_t entries(std::size_t i) const {
+        return (second_start_[i + 1] - second_start_[i]) + (first_start_[i + 1] - first_start_[i]);
+    }
+    template <class Put> void each_entry(std::size_t i, Put &&put) const {
+        for (std::uint32_t q = second_start_[i]; q < second_start_[i + 1]; ++q)
+            put(second_[q] | second_role);
+        for (std::uint32_t k = first_start_[i]; k < first_start_[i + 1]; ++k)
+            put(k);
+    }
+    static constexpr std::uint32_t second_role = std::uint32_t{1} << 31;
+    static constexpr std::uint32_t index_mask = second_role - 1U;
     // The padded lists of add_forces_padded: each_entry's entries, padded with pair `count`.
-    static constexpr std::uint32_t index_mask = 0x7fffffffU;
     PaddedLists<padded_width> padded_lists_;
     bool padded_ = false; // built (asked for, and fewer than 2^31 pairs)
     // Builds the padded table from the table just built, on `threads` ranges of disks.

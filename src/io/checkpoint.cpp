@@ -1,5 +1,7 @@
 #include "io/checkpoint.hpp"
 
+#include "io/fnv1a.hpp"
+
 #include <bit>
 #include <cstring>
 #include <fstream>
@@ -16,23 +18,6 @@ static_assert(std::endian::native == std::endian::little,
 constexpr char magic[8] = {'M', 'D', 'E', 'M', 'C', 'K', 'P', 'T'};
 
 constexpr std::size_t head_size = sizeof magic + 4 + 8;
-
-// FNV-1a, 64 bits, over the bytes given so far.
-class Fnv1a {
-public:
-    void add(std::string_view s) {
-        std::uint64_t h = h_;
-        for (const char c : s) {
-            h ^= static_cast<unsigned char>(c);
-            h *= 1099511628211ULL;
-        }
-        h_ = h;
-    }
-    std::uint64_t value() const { return h_; }
-
-private:
-    std::uint64_t h_ = 1469598103934665603ULL;
-};
 
 // Counts the bytes, keeps none: the payload's length before it is written.
 class CountingSink final : public ByteSink {
