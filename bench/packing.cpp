@@ -70,13 +70,14 @@ Assembly bench_tile() {
     const std::string header = tile_header(recipe);
     if (std::filesystem::exists(file) && first_line(file) == header)
         return read_assembly_csv(file);
+    // The file's temporary first, so that an unwritable place fails before the deposition.
+    AtomicFileWriter out(file);
     std::fprintf(stderr,
                  "mdem bench: depositing the benchmark's strip (%s) once, about half a minute on "
                  "two cores, into %s\n",
                  recipe.c_str(), file.c_str());
     const Scenario s = load_scenario(recipe.string(), {});
     const Assembly a = make_assembly(s);
-    AtomicFileWriter out(file);
     out.write(header + "\n");
     write_assembly_csv(out, a);
     out.commit();
