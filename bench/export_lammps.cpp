@@ -210,6 +210,7 @@ int time_steps(const TiledPacking &p, const std::string &kind_s, std::uint64_t s
     w.profiling = profile;
     const std::size_t n = mobile(w);
     const auto rebuilds0 = w.neighbours().rebuilds();
+    const auto stolen0 = w.stolen_chunks();
     const std::clock_t c0 = std::clock();
     const auto t0 = std::chrono::steady_clock::now();
     for (std::uint64_t k = 0; k < steps; ++k)
@@ -236,6 +237,9 @@ int time_steps(const TiledPacking &p, const std::string &kind_s, std::uint64_t s
         static_cast<double>(n) * static_cast<double>(steps) / std::max(sec, 1e-12);
     j["ns_per_particle_step"] = 1e9 * sec / (static_cast<double>(n) * static_cast<double>(steps));
     j["rebuilds"] = w.neighbours().rebuilds() - rebuilds0;
+    // Chunks of disks a thread took over from a slower one (core/chunk_queue.hpp), a step.
+    j["stolen_chunks_per_step"] = static_cast<double>(w.stolen_chunks() - stolen0) /
+                                  static_cast<double>(std::max<std::uint64_t>(steps, 1));
     j["breaks"] = w.bonds().tension_breaks() + w.bonds().shear_breaks();
     j["bonds_per_disk"] = static_cast<double>(w.bonds().bonds().size()) / static_cast<double>(n);
     j["pairs_per_disk"] =

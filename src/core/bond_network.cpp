@@ -175,7 +175,7 @@ MDEM_AVX2 bool avx2_slots(const BondLaw &law, const BondArrays &a, std::size_t b
 // its own slots; then, in the rare step where some break, their events in bond order.
 template <bool Corotational>
 void BondNetwork::bond_forces(const ParticleStore &p, std::size_t begin, std::size_t end,
-                              bool breakable, double time, std::vector<CrackEvent> &events) {
+                              bool breakable, double time, std::vector<IndexedEvent> &events) {
     const BondArrays a{bonds_.data(), p.x.data(), p.z.data(), p.r.data(), cos_a_.data(),
                        sin_a_.data(), fx_.data(), fz_.data(), tq_.data(), dead_.data()};
     const bool any = avx2_in_use() ? avx2_slots<Corotational>(law_, a, begin, end, breakable)
@@ -192,9 +192,10 @@ void BondNetwork::bond_forces(const ParticleStore &p, std::size_t begin, std::si
         const BondLaw::Result f =
             bond_at<Corotational>(law_, b, bx, bz, a.r, a.cos_a, a.sin_a, ti, tj);
         const double blen = std::sqrt(bx * bx + bz * bz);
-        events.push_back({time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]),
-                          0.5 * (p.z[b.i] + p.z[b.j]), bx / blen, bz / blen, blen / b.dlen - 1.0,
-                          f.broken});
+        events.push_back(
+            {k,
+             {time, p.id[b.i], p.id[b.j], 0.5 * (p.x[b.i] + p.x[b.j]), 0.5 * (p.z[b.i] + p.z[b.j]),
+              bx / blen, bz / blen, blen / b.dlen - 1.0, f.broken}});
     }
 }
 
@@ -252,16 +253,29 @@ void BondNetwork::forces(const ParticleStore &p, std::size_t begin, std::size_t 
 }
 
 void BondNetwork::end_step(std::vector<CrackEvent> &events) {
-    for (const auto &part : thread_events_) {
-        for (const CrackEvent &e : part) {
-            events.push_back(e);
-            (e.mode == BreakMode::tension ? tension_ : shear_) += 1;
-            ++dead_count_;
-        }
+    // The threads found them in the order they took their ranges' chunks: into bond order.
+    std::size_t found = 0;
+    for (const auto &part : thread_events_)
+        found += part.size();
+    if (found == 0)
+        return;
+    joined_events_.clear();
+    for (const auto &part : thread_events_)
+        joined_events_.insert(joined_events_.end(), part.begin(), part.end());
+    std::sort(joined_events_.begin(), joined_events_.end(),
+              [](const IndexedEvent &a, const IndexedEvent &b) { return a.bond < b.bond; });
+    for (const IndexedEvent &ie : joined_events_) {
+        events.push_back(ie.event);
+        (ie.event.mode == BreakMode::tension ? tension_ : shear_) += 1;
+        ++dead_count_;
     }
 }
 
 std::size_t BondNetwork::first_bond_of(std::size_t i) const {
+    // From the incidence table when it is the list's (during a step), a search otherwise.
+    if (incidence_valid_ && incidence_.first_pair_of(incidence_.disks()) == bonds_.size() &&
+        i <= incidence_.disks())
+        return incidence_.first_pair_of(i);
     return static_cast<std::size_t>(
         std::lower_bound(bonds_.begin(), bonds_.end(), i,
                          [](const Bond &b, std::size_t disk) { return b.i < disk; }) -

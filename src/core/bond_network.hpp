@@ -116,7 +116,7 @@ public:
     // disk's bonds with its contacts: begin_step once; then, corotational law only, angles()
     // for every range of disks, and a barrier; then forces() for every range of bonds, each
     // range by one thread t; then end_step once, which appends the breaks to `events` in bond
-    // order (the threads' ranges in order); then add_forces, per disk, adds disk i's bond
+    // order (whichever thread found them); then add_forces, per disk, adds disk i's bond
     // forces (and, corotational, torques) in bond order.
     void begin_step(std::size_t disks, int threads);
     void angles(const ParticleStore &p, std::size_t begin, std::size_t end);
@@ -162,9 +162,14 @@ private:
     // nothing to any sum.
     void compact() const;
     void set_theta_ref(const ParticleStore &p);
+    // A break found by a thread, with the bond's place in the list.
+    struct IndexedEvent {
+        std::size_t bond;
+        CrackEvent event;
+    };
     template <bool Corotational>
     void bond_forces(const ParticleStore &p, std::size_t begin, std::size_t end, bool breakable,
-                     double time, std::vector<CrackEvent> &events);
+                     double time, std::vector<IndexedEvent> &events);
     BondLaw law_;
     mutable std::vector<Bond> bonds_;
     mutable std::vector<std::uint8_t> dead_; // 1: broken, awaiting removal
@@ -172,8 +177,10 @@ private:
     mutable bool incidence_valid_ = false;
     // Each bond's force this step.
     std::vector<double> fx_, fz_;
-    // The breaks of this step found by each thread, in bond order.
-    std::vector<std::vector<CrackEvent>> thread_events_;
+    // The breaks of this step found by each thread (each in bond order within a chunk of
+    // disks), and all of them joined in bond order by end_step.
+    std::vector<std::vector<IndexedEvent>> thread_events_;
+    std::vector<IndexedEvent> joined_events_;
     // Corotational law: the reference rotations, each disk's cos and sin of its rotation
     // since then (this step), each bond's torque b x F on the pair (N m).
     std::vector<double> theta_ref_, cos_a_, sin_a_, tq_;

@@ -251,6 +251,10 @@ public:
     bool built_for(std::size_t n) const {
         return second_start_.size() == n + 1;
     }
+    // The disks it was built for.
+    std::size_t disks() const {
+        return second_start_.empty() ? 0 : second_start_.size() - 1;
+    }
 
 private:
     std::vector<std::uint32_t> first_start_;  // disk i is first of pairs [first_start_[i], [i + 1])

@@ -109,13 +109,15 @@ void World::step() {
 }
 
 // Each thread takes a range of disks of split_pairs_ with the pairs and bonds whose first
-// disk is in it, and a range of split_disks_ with its disks near the walls. Before the
-// barrier a thread reads any disk's state and writes its own pairs' and bonds' slots; after
-// it, it reads the slots of any pair of its disks and writes its own disks only. So no
-// thread reads what another writes in the same half, and a disk's result does not depend on
-// the ranges. With test_skin the pass begins with the neighbour list's skin test, each
-// thread for its range of split_disks_ (the disks it has just moved); if a disk has moved
-// too far the pass stops there, the list is rebuilt and the pass run again without it.
+// disk is in it, and a range of split_disks_ with its disks near the walls, in chunks
+// (ChunkQueue: a thread done with its own chunks takes the untaken ones of a late thread).
+// Before the barrier a thread reads any disk's state and writes the slots of the pairs and
+// bonds of its chunks; after it, it reads the slots of any pair of its chunks' disks and
+// writes those disks only. So no thread reads what another writes in the same half, and a
+// disk's result does not depend on the ranges or the chunks. With test_skin the pass begins with
+// the neighbour list's skin test, each thread for its range of split_disks_ (the disks it has just
+// moved); if a disk has moved too far the pass stops there, the list is rebuilt and the pass run
+// again without it.
 void World::forces_and_update(bool test_skin) {
     using clock = std::chrono::steady_clock;
     auto &p = particles;
@@ -135,23 +137,30 @@ void World::forces_and_update(bool test_skin) {
     if (bonded)
         bonds_.begin_step(n, threads);
     const auto tt = static_cast<std::size_t>(threads);
-    pair_cut_.resize(tt + 1);
-    bond_cut_.resize(tt + 1);
-    wall_cut_.resize(tt + 1);
-    for (std::size_t t = 0; t <= tt; ++t) {
-        const std::size_t c = t < tt ? split_pairs_.begin(static_cast<int>(t)) : n;
-        const std::size_t d = t < tt ? split_disks_.begin(static_cast<int>(t)) : n;
-        pair_cut_[t] = nlist_.first_pair_of(c);
-        bond_cut_[t] = bonded ? bonds_.first_bond_of(c) : 0;
-        wall_cut_[t] = static_cast<std::size_t>(
-            std::lower_bound(wall_near_.begin(), wall_near_.end(), d) - wall_near_.begin());
-    }
+    const std::size_t chunk = ChunkQueue::chunk_for(n, threads);
+    pair_queue_.reset(split_pairs_, chunk);
+    if (corotational)
+        bond_queue_.reset(split_pairs_, chunk);
+    disk_queue_.reset(split_disks_, chunk);
     const auto start = timed ? clock::now() : clock::time_point{};
     const double prepared = profiling ? std::chrono::duration<double>(start - prep).count() : 0.0;
     const auto seconds = [](clock::time_point a, clock::time_point b) {
         return std::chrono::duration<double>(b - a).count();
     };
     const auto now = [timed] { return timed ? clock::now() : clock::time_point{}; };
+    // The stages within a chunk are timed only for a profile (a clock read costs tens of ns).
+    const auto stage_now = [this] { return profiling ? clock::now() : clock::time_point{}; };
+    // A range's share of a pass was the time its thread took for the disks it did, in
+    // proportion to the disks of its own range (other threads may have done some of them,
+    // or it may have done some of theirs).
+    const auto own_time = [&](const WorkSplit &split, int r, double busy, std::size_t done) {
+        const auto size = static_cast<double>(split.end(r) - split.begin(r));
+        return done == 0 ? 0.0 : busy * size / static_cast<double>(done);
+    };
+    const auto walls_of = [this](std::size_t i) {
+        return static_cast<std::size_t>(std::lower_bound(wall_near_.begin(), wall_near_.end(), i) -
+                                        wall_near_.begin());
+    };
     // The main thread's times per stage: contacts, bonds, walls, integrate; and the skin test.
     std::array<double, 4> main{};
     double main_tested = 0.0;
@@ -176,51 +185,66 @@ void World::forces_and_update(bool test_skin) {
             if (moved)
                 return; // every thread, after the same barrier
         }
+        // The pairs' and bonds' slots of the disks [a, b) (with the corotational law, their
+        // angles, the bonds after the barrier that follows), on the thread of range ru.
+        const auto slots = [&](std::size_t a, std::size_t b, std::size_t ru) {
+            const auto t0 = stage_now();
+            if (refresh_masses_)
+                contact_slots<true>(nlist_.first_pair_of(a), nlist_.first_pair_of(b));
+            else
+                contact_slots<false>(nlist_.first_pair_of(a), nlist_.first_pair_of(b));
+            const auto t1 = stage_now();
+            if (corotational)
+                bonds_.angles(p, a, b);
+            else if (bonded)
+                bonds_.forces(p, bonds_.first_bond_of(a), bonds_.first_bond_of(b), breakable, time_,
+                              static_cast<int>(ru));
+            const auto t2 = stage_now();
+            own[0] += seconds(t0, t1);
+            own[1] += seconds(t1, t2);
+        };
         each_range(tt, [&](std::size_t ru) {
             const auto r = static_cast<int>(ru);
             const auto t0 = now();
-            if (refresh_masses_)
-                contact_slots<true>(pair_cut_[ru], pair_cut_[ru + 1]);
-            else
-                contact_slots<false>(pair_cut_[ru], pair_cut_[ru + 1]);
-            const auto t1 = now();
-            if (corotational)
-                bonds_.angles(p, split_pairs_.begin(r), split_pairs_.end(r));
-            const auto t2 = now();
-            split_pairs_.record(r, seconds(t0, t2));
-            own[0] += seconds(t0, t1);
-            own[1] += seconds(t1, t2);
+            const std::size_t done =
+                pair_queue_.run(ru, [&](std::size_t a, std::size_t b) { slots(a, b, ru); });
+            split_pairs_.record(r, own_time(split_pairs_, r, seconds(t0, now()), done));
         });
         if (corotational) {
 #pragma omp barrier
-        }
-        if (bonded)
             each_range(tt, [&](std::size_t ru) {
                 const auto r = static_cast<int>(ru);
                 const auto t0 = now();
-                bonds_.forces(p, bond_cut_[ru], bond_cut_[ru + 1], breakable, time_, r);
-                const double busy = seconds(t0, now());
-                split_pairs_.record(r, split_pairs_.recorded(r) + busy);
-                own[1] += busy;
+                const std::size_t done = bond_queue_.run(ru, [&](std::size_t a, std::size_t b) {
+                    const auto t1 = stage_now();
+                    bonds_.forces(p, bonds_.first_bond_of(a), bonds_.first_bond_of(b), breakable,
+                                  time_, r);
+                    own[1] += seconds(t1, stage_now());
+                });
+                split_pairs_.record(r, split_pairs_.recorded(r) +
+                                           own_time(split_pairs_, r, seconds(t0, now()), done));
             });
+        }
 #pragma omp barrier
         each_range(tt, [&](std::size_t ru) {
             const auto r = static_cast<int>(ru);
-            const std::size_t begin = split_disks_.begin(r), end = split_disks_.end(r);
             const auto t0 = now();
-            if (bonded)
-                sum_pair_forces<true>(begin, end);
-            else
-                sum_pair_forces<false>(begin, end);
-            const auto t1 = now();
-            compute_walls(wall_cut_[ru], wall_cut_[ru + 1]);
-            const auto t2 = now();
-            integrate(begin, end);
-            const auto t3 = now();
-            split_disks_.record(r, seconds(t0, t3));
-            own[0] += seconds(t0, t1);
-            own[2] += seconds(t1, t2);
-            own[3] += seconds(t2, t3);
+            const std::size_t done = disk_queue_.run(ru, [&](std::size_t a, std::size_t b) {
+                const auto t1 = stage_now();
+                if (bonded)
+                    sum_pair_forces<true>(a, b);
+                else
+                    sum_pair_forces<false>(a, b);
+                const auto t2 = stage_now();
+                compute_walls(walls_of(a), walls_of(b));
+                const auto t3 = stage_now();
+                integrate(a, b);
+                const auto t4 = stage_now();
+                own[0] += seconds(t1, t2);
+                own[2] += seconds(t2, t3);
+                own[3] += seconds(t3, t4);
+            });
+            split_disks_.record(r, own_time(split_disks_, r, seconds(t0, now()), done));
         });
         if (thread_index() == 0)
             main = own;
@@ -249,6 +273,8 @@ void World::forces_and_update(bool test_skin) {
         sec[6] += std::max(0.0, seconds(start, clock::now()) - busy);
     }
     if (threads > 1) {
+        stolen_chunks_ +=
+            pair_queue_.stolen() + disk_queue_.stolen() + (corotational ? bond_queue_.stolen() : 0);
         split_pairs_.rebalance();
         split_disks_.rebalance();
     }

@@ -5,6 +5,7 @@
 
 #include "core/base_motion.hpp"
 #include "core/bond_network.hpp"
+#include "core/chunk_queue.hpp"
 #include "core/contact_law.hpp"
 #include "core/neighbour_list.hpp"
 #include "core/particle_store.hpp"
@@ -170,6 +171,9 @@ public:
 
     bool profiling = false;
     const StageProfile &profile() const { return profile_; }
+    // The chunks of disks a thread took from another's range (core/chunk_queue.hpp), summed
+    // over the steps: a measure of how unevenly the threads ran.
+    std::uint64_t stolen_chunks() const { return stolen_chunks_; }
 
 private:
     void apply_schedule();
@@ -235,8 +239,11 @@ private:
     // (the disks of the range). The two halves of the pass cost differently per disk
     // (pairs per disk vary through a packing), so each is balanced by its own times.
     WorkSplit split_pairs_, split_disks_;
-    // Each thread's first pair and bond, and first disk near a wall.
-    std::vector<std::size_t> pair_cut_, bond_cut_, wall_cut_;
+    // The ranges of the splits handed out in chunks to the threads: the pairs' and bonds'
+    // slots (the bonds' in a pass of their own after the corotational law's angles), the sums
+    // and the update.
+    ChunkQueue pair_queue_, bond_queue_, disk_queue_;
+    std::uint64_t stolen_chunks_ = 0;
 };
 
 // Stability of the explicit scheme for a disk: the largest dt for which semi-implicit Euler

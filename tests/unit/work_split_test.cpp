@@ -1,8 +1,13 @@
 // The split of the disks among threads: every disk in exactly one range, cuts on whole
 // cache lines, and shares that move towards the threads' speeds.
+#include "core/chunk_queue.hpp"
+#include "core/threads.hpp"
 #include "core/work_split.hpp"
 
 #include <gtest/gtest.h>
+
+#include <atomic>
+#include <vector>
 
 namespace mdem {
 namespace {
@@ -71,6 +76,89 @@ TEST(WorkSplit, AStepWithoutTimesChangesNothingAndNoThreadStarves) {
     }
     EXPECT_GE(s.share(0), 0.125 / 2.0 - 1e-12);
     EXPECT_GT(s.end(0), 0U);
+}
+
+// Runs the queue of `split` on its threads; thread `late` starts only once the others have
+// taken every chunk they can (-1: none waits). Returns how many times each disk was done,
+// and each thread's count of disks done through `done`.
+std::vector<int> hand_out(ChunkQueue &q, const WorkSplit &split, std::size_t n, int late,
+                          std::vector<std::size_t> &done) {
+    std::vector<std::atomic<int>> times(n);
+    const auto t = static_cast<std::size_t>(split.threads());
+    done.assign(t, 0);
+    std::atomic<std::size_t> finished{0};
+    in_threads(split.threads(), [&] {
+        each_range(t, [&](std::size_t r) {
+            if (static_cast<int>(r) == late)
+                while (finished.load() + 1 < t) {
+                }
+            done[r] = q.run(r, [&](std::size_t a, std::size_t b) {
+                ASSERT_LE(a, b);
+                ASSERT_LE(b, n);
+                for (std::size_t i = a; i < b; ++i)
+                    times[i].fetch_add(1);
+            });
+            finished.fetch_add(1);
+        });
+    });
+    std::vector<int> out(n);
+    for (std::size_t i = 0; i < n; ++i)
+        out[i] = times[i].load();
+    return out;
+}
+
+TEST(ChunkQueue, HandsOutEveryDiskOnceAndALateThreadsChunksToTheOthers) {
+    const std::size_t n = 20003;
+    for (const int threads : {2, 3}) {
+        WorkSplit split;
+        split.prepare(n, threads);
+        ChunkQueue q;
+        const std::size_t chunk = ChunkQueue::chunk_for(n, threads);
+        EXPECT_EQ(chunk % WorkSplit::grain, 0U);
+        std::vector<std::size_t> done;
+        // Nobody late: every disk once, whoever did it.
+        q.reset(split, chunk);
+        for (const int k : hand_out(q, split, n, -1, done))
+            ASSERT_EQ(k, 1);
+        std::size_t sum = 0;
+        for (const std::size_t d : done)
+            sum += d;
+        EXPECT_EQ(sum, n);
+        // Thread 0 late: the others took all of its range, and it finds nothing left.
+        q.reset(split, chunk);
+        for (const int k : hand_out(q, split, n, 0, done))
+            ASSERT_EQ(k, 1);
+        EXPECT_EQ(done[0], 0U) << threads;
+        const std::size_t chunks0 = (split.end(0) + chunk - 1) / chunk;
+        // (With three, the two on time may also take chunks of each other's.)
+        if (threads == 2)
+            EXPECT_EQ(q.stolen(), chunks0);
+        else
+            EXPECT_GE(q.stolen(), chunks0);
+        // The same queue again: it starts afresh at each reset.
+        q.reset(split, chunk);
+        for (const int k : hand_out(q, split, n, -1, done))
+            ASSERT_EQ(k, 1);
+    }
+}
+
+TEST(ChunkQueue, OneRangeIsOneChunkAndChunksStayWithinBounds) {
+    WorkSplit split;
+    split.prepare(777, 1);
+    ChunkQueue q;
+    q.reset(split, 64);
+    std::vector<std::pair<std::size_t, std::size_t>> got;
+    EXPECT_EQ(q.run(0, [&](std::size_t a, std::size_t b) { got.emplace_back(a, b); }), 777U);
+    EXPECT_EQ(got, (std::vector<std::pair<std::size_t, std::size_t>>{{0, 777}}));
+    EXPECT_EQ(q.stolen(), 0U);
+    // Between 64 and 1024 disks, about 32 a thread's range.
+    EXPECT_EQ(ChunkQueue::chunk_for(1000, 2), 64U);
+    EXPECT_EQ(ChunkQueue::chunk_for(20000, 2), 312U);
+    EXPECT_EQ(ChunkQueue::chunk_for(10000000, 2), 1024U);
+    // No disks: no chunk.
+    split.prepare(0, 2);
+    q.reset(split, 64);
+    EXPECT_EQ(q.run(0, [](std::size_t, std::size_t) { FAIL(); }), 0U);
 }
 
 } // namespace
