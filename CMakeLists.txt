@@ -34,6 +34,20 @@ execute_process(COMMAND git rev-parse --short HEAD WORKING_DIRECTORY ${CMAKE_SOU
 if(NOT MDEM_GIT_HASH)
   set(MDEM_GIT_HASH "unknown")
 endif()
+# A new commit runs the configuration again at the next build, so that the hash the programs
+# report (and write into their results) is that of the sources they were built from.
+execute_process(COMMAND git rev-parse --symbolic-full-name HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE head_ref OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+foreach(ref HEAD ${head_ref} packed-refs)
+  execute_process(COMMAND git rev-parse --git-path ${ref} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                  OUTPUT_VARIABLE ref_file OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(ref_file AND NOT IS_ABSOLUTE "${ref_file}")
+    set(ref_file "${CMAKE_SOURCE_DIR}/${ref_file}")
+  endif()
+  if(ref_file AND EXISTS "${ref_file}")
+    set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${ref_file}")
+  endif()
+endforeach()
 configure_file(include/mdem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/mdem/version.hpp @ONLY)
 
 add_subdirectory(src)
