@@ -1,11 +1,12 @@
 // WorkSplit cuts the disks [0, n) into one contiguous range per thread for the force and
 // integration pass of a step, and moves the cuts so that the threads finish together: each
-// thread times its own work, and a thread that took longer for its disks than the others
-// for theirs gets fewer at the next step. Cores of unequal speed (or a core shared with
-// another job) then do not hold the faster ones up at every barrier, and the work of
-// uneven regions (a dense deposit beside flying disks) is shared by time, not by count.
-// Every disk's result is computed the same way whatever range it falls in, so the cuts move
-// the speed only, never a result.
+// thread times its own work (scaled to its own range when it did some of another's, or
+// another some of its: core/chunk_queue.hpp), and a thread that took longer for its disks
+// than the others for theirs gets fewer at the next step. Cores of unequal speed (or a core shared
+// with another job) then do not hold the faster ones up at every barrier, and the work of uneven
+// regions (a dense deposit beside flying disks) is shared by time, not by count. Every disk's
+// result is computed the same way whatever range it falls in, so the cuts move the speed only,
+// never a result.
 #pragma once
 
 #include <cstddef>
@@ -28,7 +29,8 @@ public:
     bool covers(std::size_t n) const { return !share_.empty() && cut_.back() == n; }
     std::size_t begin(int t) const { return cut_[static_cast<std::size_t>(t)]; }
     std::size_t end(int t) const { return cut_[static_cast<std::size_t>(t) + 1]; }
-    // The busy time (s) for range t in this step; only the thread of range t writes it.
+    // The time (s) range t took in this step, or would have taken had its thread done it all
+    // (0: not known); only the thread of range t writes it.
     void record(int t, double seconds) { busy_[static_cast<std::size_t>(t)] = seconds; }
     double recorded(int t) const { return busy_[static_cast<std::size_t>(t)]; }
     // Moves the shares a part of the way towards those that equal the recorded times, and

@@ -115,9 +115,9 @@ void World::step() {
 // bonds of its chunks; after it, it reads the slots of any pair of its chunks' disks and
 // writes those disks only. So no thread reads what another writes in the same half, and a
 // disk's result does not depend on the ranges or the chunks. With test_skin the pass begins with
-// the neighbour list's skin test, each thread for its range of split_disks_ (the disks it has just
-// moved); if a disk has moved too far the pass stops there, the list is rebuilt and the pass run
-// again without it.
+// the neighbour list's skin test, each thread for its range of split_disks_ (the disks it has
+// moved, but for chunks another thread took over); if a disk has moved too far the pass stops
+// there, the list is rebuilt and the pass run again without it.
 void World::forces_and_update(bool test_skin) {
     using clock = std::chrono::steady_clock;
     auto &p = particles;
@@ -152,7 +152,10 @@ void World::forces_and_update(bool test_skin) {
     const auto stage_now = [this] { return profiling ? clock::now() : clock::time_point{}; };
     // A range's share of a pass was the time its thread took for the disks it did, in
     // proportion to the disks of its own range (other threads may have done some of them,
-    // or it may have done some of theirs).
+    // or it may have done some of theirs); 0, not known, when it did none, which keeps the
+    // split as it is for a step (WorkSplit::rebalance). So does a thread that runs more than
+    // one range (a runtime that gives fewer threads than asked for): its later ranges find
+    // their chunks taken.
     const auto own_time = [&](const WorkSplit &split, int r, double busy, std::size_t done) {
         const auto size = static_cast<double>(split.end(r) - split.begin(r));
         return done == 0 ? 0.0 : busy * size / static_cast<double>(done);
@@ -221,8 +224,10 @@ void World::forces_and_update(bool test_skin) {
                                   time_, r);
                     own[1] += seconds(t1, stage_now());
                 });
-                split_pairs_.record(r, split_pairs_.recorded(r) +
-                                           own_time(split_pairs_, r, seconds(t0, now()), done));
+                // Both passes' times, or none known if either is not.
+                const double second = own_time(split_pairs_, r, seconds(t0, now()), done);
+                const double first = split_pairs_.recorded(r);
+                split_pairs_.record(r, first > 0.0 && second > 0.0 ? first + second : 0.0);
             });
         }
 #pragma omp barrier

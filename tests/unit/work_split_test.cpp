@@ -79,17 +79,23 @@ TEST(WorkSplit, AStepWithoutTimesChangesNothingAndNoThreadStarves) {
 }
 
 // Runs the queue of `split` on its threads; thread `late` starts only once the others have
-// taken every chunk they can (-1: none waits). Returns how many times each disk was done,
-// and each thread's count of disks done through `done`.
+// taken every chunk they can (-1: none waits; nor does any when the runtime gives fewer
+// threads than ranges, `full` then false, since a thread that runs two ranges would wait for
+// itself). Returns how many times each disk was done, and each range's count of disks done
+// through `done`.
 std::vector<int> hand_out(ChunkQueue &q, const WorkSplit &split, std::size_t n, int late,
-                          std::vector<std::size_t> &done) {
+                          std::vector<std::size_t> &done, bool &full) {
     std::vector<std::atomic<int>> times(n);
     const auto t = static_cast<std::size_t>(split.threads());
     done.assign(t, 0);
     std::atomic<std::size_t> finished{0};
+    std::atomic<bool> whole{true};
     in_threads(split.threads(), [&] {
+        if (static_cast<std::size_t>(team_size()) < t)
+            whole = false;
+#pragma omp barrier
         each_range(t, [&](std::size_t r) {
-            if (static_cast<int>(r) == late)
+            if (static_cast<int>(r) == late && whole)
                 while (finished.load() + 1 < t) {
                 }
             done[r] = q.run(r, [&](std::size_t a, std::size_t b) {
@@ -101,6 +107,7 @@ std::vector<int> hand_out(ChunkQueue &q, const WorkSplit &split, std::size_t n, 
             finished.fetch_add(1);
         });
     });
+    full = whole;
     std::vector<int> out(n);
     for (std::size_t i = 0; i < n; ++i)
         out[i] = times[i].load();
@@ -116,9 +123,10 @@ TEST(ChunkQueue, HandsOutEveryDiskOnceAndALateThreadsChunksToTheOthers) {
         const std::size_t chunk = ChunkQueue::chunk_for(n, threads);
         EXPECT_EQ(chunk % WorkSplit::grain, 0U);
         std::vector<std::size_t> done;
+        bool full = true;
         // Nobody late: every disk once, whoever did it.
         q.reset(split, chunk);
-        for (const int k : hand_out(q, split, n, -1, done))
+        for (const int k : hand_out(q, split, n, -1, done, full))
             ASSERT_EQ(k, 1);
         std::size_t sum = 0;
         for (const std::size_t d : done)
@@ -126,8 +134,10 @@ TEST(ChunkQueue, HandsOutEveryDiskOnceAndALateThreadsChunksToTheOthers) {
         EXPECT_EQ(sum, n);
         // Thread 0 late: the others took all of its range, and it finds nothing left.
         q.reset(split, chunk);
-        for (const int k : hand_out(q, split, n, 0, done))
+        for (const int k : hand_out(q, split, n, 0, done, full))
             ASSERT_EQ(k, 1);
+        if (!full)
+            GTEST_SKIP() << "the runtime gave fewer than " << threads << " threads";
         EXPECT_EQ(done[0], 0U) << threads;
         const std::size_t chunks0 = (split.end(0) + chunk - 1) / chunk;
         // (With three, the two on time may also take chunks of each other's.)
@@ -137,7 +147,7 @@ TEST(ChunkQueue, HandsOutEveryDiskOnceAndALateThreadsChunksToTheOthers) {
             EXPECT_GE(q.stolen(), chunks0);
         // The same queue again: it starts afresh at each reset.
         q.reset(split, chunk);
-        for (const int k : hand_out(q, split, n, -1, done))
+        for (const int k : hand_out(q, split, n, -1, done, full))
             ASSERT_EQ(k, 1);
     }
 }
