@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Tests of mdem_bench_case's packing options: the benchmark packing or an assembly CSV
-# (`--packing`, `--width`), bad input refused with exit code 2 and nothing written.
+# (`--packing`, `--width`), bad input refused with exit code 2 and nothing written; and its
+# host speed check.
 # Usage: case_test.sh MDEM_BENCH_CASE SOURCE_DIR
 set -uo pipefail
 tool=$1
@@ -41,4 +42,8 @@ grep -q '"disks": 772' "$work/case/case.json" || fail "case.json: $(cat "$work/c
 grep -qF "\"packing\": \"$cliff\"" "$work/case/case.json" || fail "case.json names no packing"
 # The default width is the packing's rightmost disk edge, a little past the box it settled in.
 grep -q '"width": 10.00' "$work/case/case.json" || fail "default width: $(cat "$work/case/case.json")"
+# The host's speed: both figures there and positive.
+out=$("$tool" host) || fail "host failed"
+python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["multiply_adds_g_per_s"] > 0 and d["copy_gb_per_s"] > 0' "$out" \
+    || fail "host: $out"
 echo "ok"

@@ -69,6 +69,9 @@ raw="$work/raw.jsonl"
 : > "$raw"
 load_before="$(cut -d' ' -f1-3 /proc/loadavg)"
 started="$(date -u '+%Y-%m-%d %H:%M UTC')"
+# The host's speed at the start (arithmetic and a memory copy, on the pinned core): on a
+# virtual machine it moves from hour to hour, and the tables with it.
+host="$(taskset -c "$core" "$tool" host)"
 
 # Runs LAMMPS in $1 (the case directory) with $2 steps, $3 processes; appends a JSON line.
 run_lammps() {
@@ -150,9 +153,10 @@ else
 fi
 
 python3 - "$raw" "$results" "$started" "$load_before" "$lmp_version" "$core" "$rounds" \
-    "$("$build/app/mdem" --version 2>/dev/null || echo mdem)" "${packing_file:-}" <<'PY'
+    "$("$build/app/mdem" --version 2>/dev/null || echo mdem)" "${packing_file:-}" "$host" <<'PY'
 import json, statistics, sys
-raw, results, started, load, lmp_version, core, rounds, version, packing_file = sys.argv[1:]
+raw, results, started, load, lmp_version, core, rounds, version, packing_file, host = sys.argv[1:]
+host = json.loads(host)
 rows = [json.loads(l) for l in open(raw) if l.strip()]
 trips = [r for r in rows if r["code"] == "roundtrip"]
 rows = [r for r in rows if r["code"] != "roundtrip"]
@@ -165,6 +169,8 @@ best = {k: max(x["particle_steps_per_second"] for x in v) for k, v in groups.ite
 L = ["# mdem and LAMMPS granular on the same packing", "",
      f"- date: {started}; {version}; LAMMPS {lmp_version} (Debian)",
      f"- CPU: {cpu}; 1-process runs pinned to core {core}; load average at the start: {load}",
+     f"- the host's speed at the start (`mdem_bench_case host`, core {core}): {host['multiply_adds_g_per_s']:.2f} G multiply-adds/s,"
+     f" a 64 MB copy at {host['copy_gb_per_s']:.1f} GB/s (this machine's speed moves from hour to hour: compare tables at similar values)",
      ("- packing: the deposited strip (bench/strip_packing.toml, 19758 disks) tiled side by side; right wall removed at t = 0;"
       if not packing_file else f"- packing: {packing_file} (MDEM_BENCH_PACKING); right wall removed at t = 0;"),
      "  Table 1's contact law, rough floor, gravity, dt = 2e-4 s, skin 0.025 m; both codes step the same disks",

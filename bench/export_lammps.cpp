@@ -19,7 +19,12 @@
 //   mdem_bench_case roundtrip [--cores A,B]
 //       times a cache line's round trip between two cores (two threads pinned to them hand a
 //       counter to each other) and prints one JSON line: what each line that crosses between
-//       two threads costs, which on a virtual machine moves with where the host puts them.
+//       two threads costs, which on a virtual machine moves with where the host puts them;
+//   mdem_bench_case host
+//       times, on the calling thread, a fixed arithmetic loop (independent chains of multiplies
+//       and adds, no memory) and a copy of 64 MB, and prints one JSON line: the host's speed at
+//       the time, which on the project's machine moves by up to 1.6 times from one hour to the
+//       next (a table's figures compare with another's only at a similar speed).
 //
 // The LAMMPS case, matched to mdem's (docs: pair_style gran/hooke/history, fix wall/gran):
 //   - 2-D: dimension 2, mdem's z is LAMMPS's y, fix enforce2d; z periodic.
@@ -59,10 +64,12 @@
 #include <sched.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <ctime>
 #include <filesystem>
 #include <iostream>
@@ -350,6 +357,45 @@ int sync_cost() {
     return 0;
 }
 
+// The host's speed: G multiply-adds a second in 16 independent chains (nothing loaded or
+// stored: the clock rate), and GB/s of a 64 MB copy (read and written: the memory), each the
+// median of 7 rounds.
+int host_speed() {
+    constexpr int rounds = 7;
+    constexpr std::size_t chains = 16, iterations = 20000000, bytes = std::size_t{64} << 20;
+    std::vector<double> gops, gbs;
+    std::vector<unsigned char> from(bytes, 1), to(bytes, 0);
+    double sink = 0.0;
+    for (int round = 0; round < rounds; ++round) {
+        std::array<double, chains> a{};
+        for (std::size_t c = 0; c < chains; ++c)
+            a[c] = 1.0 + 1e-9 * static_cast<double>(c);
+        const double m = sink > 1e300 ? 1.0 : 0.9999999, add = 1e-7; // not known at compile time
+        const auto t0 = std::chrono::steady_clock::now();
+        for (std::size_t k = 0; k < iterations; ++k)
+            for (std::size_t c = 0; c < chains; ++c)
+                a[c] = a[c] * m + add;
+        const auto t1 = std::chrono::steady_clock::now();
+        for (const double v : a)
+            sink += v;
+        std::memcpy(to.data(), from.data(), bytes);
+        const auto t2 = std::chrono::steady_clock::now();
+        from[static_cast<std::size_t>(round)] = to[bytes - 1 - static_cast<std::size_t>(round)];
+        gops.push_back(static_cast<double>(chains * iterations) * 1e-9 /
+                       std::chrono::duration<double>(t1 - t0).count());
+        gbs.push_back(static_cast<double>(bytes) * 1e-9 /
+                      std::chrono::duration<double>(t2 - t1).count());
+    }
+    std::sort(gops.begin(), gops.end());
+    std::sort(gbs.begin(), gbs.end());
+    nlohmann::ordered_json j;
+    j["multiply_adds_g_per_s"] = gops[rounds / 2];
+    j["copy_gb_per_s"] = gbs[rounds / 2];
+    j["check"] = sink; // keeps the loop's result alive
+    std::cout << j.dump() << "\n";
+    return 0;
+}
+
 } // namespace
 
 int main(int argc, char **argv) {
@@ -408,6 +454,8 @@ int main(int argc, char **argv) {
         ->check(CLI::NonNegativeNumber);
     auto *sy = cli.add_subcommand(
         "sync", "Time a step's thread synchronisation without work (a region and two barriers)");
+    auto *host = cli.add_subcommand(
+        "host", "Time a fixed arithmetic loop and a memory copy: the host's speed at the time");
     try {
         cli.parse(argc, argv);
     } catch (const CLI::ParseError &e) {
@@ -439,6 +487,8 @@ int main(int argc, char **argv) {
         }
         if (sy->parsed())
             return sync_cost();
+        if (host->parsed())
+            return host_speed();
         if (tile->parsed()) {
             const Assembly strip = bench_tile();
             std::cout << tile_file().string() << "\n";

@@ -50,6 +50,10 @@ common=(--benchmark_repetitions="$reps" --benchmark_report_aggregates_only=true
 # it is not made yet, before the pinned runs read it.
 tile="$("$tool" tile)"
 echo "== the benchmark's strip: $tile"
+# The host's speed at the start (arithmetic and a memory copy, on the pinned core): on a
+# virtual machine it moves from hour to hour, and the tables with it.
+host="$(taskset -c "$core" "$tool" host)"
+echo "== the host's speed on core $core: $host"
 echo "== one thread, pinned to core $core"
 taskset -c "$core" "$bench" --benchmark_filter="/disks:($sizes)/nthreads:1/" "${common[@]}" \
     --benchmark_out="$results/step_1thread.json"
@@ -108,8 +112,8 @@ t1=$(date +%s.%N)
 } > "$results/cliff_modified.txt"
 cp "$tmp/profile.txt" "$results/cliff_modified_profile.txt"
 cp "$tmp/run/summary.json" "$results/cliff_modified_summary.json"
-printf '{"started": "%s", "load_average": "%s", "cliff_modified_elapsed_s": %s}\n' \
-    "$started" "$load_before" "$(awk "BEGIN{print $t1 - $t0}")" > "$results/step_meta.json"
+printf '{"started": "%s", "load_average": "%s", "cliff_modified_elapsed_s": %s, "host": %s}\n' \
+    "$started" "$load_before" "$(awk "BEGIN{print $t1 - $t0}")" "$host" > "$results/step_meta.json"
 cat "$tmp/profile.txt"
 fi
 
@@ -162,6 +166,10 @@ L.append("")
 L.append(f"- date: {started}; {version}")
 L.append(f"- CPU: {cpu}, {cores} cores; one-thread runs pinned to core {core} (taskset)")
 L.append(f"- load average when the run started: {load} (other work on the machine slows the numbers)")
+if "host" in meta:
+    h = meta["host"]
+    L.append(f"- the host's speed at the start (`mdem_bench_case host`, core {core}): {h['multiply_adds_g_per_s']:.2f} G multiply-adds/s,")
+    L.append(f"  a 64 MB copy at {h['copy_gb_per_s']:.1f} GB/s (this machine's speed moves from hour to hour: compare tables at similar values)")
 L.append("- packing: a strip of the paper's cross-section deposited by gravity in one piece (bench/strip_packing.toml:")
 L.append("  260 m x 3 m, 19758 disks) tiled side by side to N disks; Table 1, dt = 2e-4 s; right wall removed at")
 L.append("  t = 0 (bench/packing.hpp)")
