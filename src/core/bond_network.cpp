@@ -254,11 +254,6 @@ void BondNetwork::forces(const ParticleStore &p, std::size_t begin, std::size_t 
 
 void BondNetwork::end_step(std::vector<CrackEvent> &events) {
     // The threads found them in the order they took their ranges' chunks: into bond order.
-    std::size_t found = 0;
-    for (const auto &part : thread_events_)
-        found += part.size();
-    if (found == 0)
-        return;
     joined_events_.clear();
     for (const auto &part : thread_events_)
         joined_events_.insert(joined_events_.end(), part.begin(), part.end());
