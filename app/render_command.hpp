@@ -6,7 +6,7 @@
 #pragma once
 
 #include "render/renderer.hpp"
-#include "scenario/scenario.hpp"
+#include "mdem/scenario.hpp"
 
 #include <string>
 

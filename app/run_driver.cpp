@@ -8,7 +8,7 @@
 #include "io/number_text.hpp"
 #include "mdem/version.hpp"
 #include "run/run_directory.hpp"
-#include "run/simulation.hpp"
+#include "run/simulation_impl.hpp"
 #include "scenario/builder.hpp"
 #include "scenario/resources.hpp"
 #include "scenario/scenario_loader.hpp"
@@ -207,7 +207,7 @@ int run_command(const RunOptions &opt) {
         return rc;
     Simulation &sim = *p.sim;
     const Scenario &s = sim.scenario();
-    sim.world().profiling = opt.profile;
+    world_of(sim).profiling = opt.profile;
     const double dt = s.run.dt;
     const std::uint64_t total = sim.total_steps();
     try {
@@ -254,7 +254,7 @@ int run_command(const RunOptions &opt) {
                       << p.dir.string() << "\n";
             return sig ? 128 + sig : 4;
         }
-        const World &w = sim.world();
+        const World &w = world_of(sim);
         if (opt.profile)
             print_profile(w, sim.wall_seconds());
         if (!opt.quiet) {

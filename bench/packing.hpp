@@ -40,9 +40,9 @@
 // 2.1 r_max (the deposition grid of the builder), left to right within a band.
 #pragma once
 
-#include "core/assembly.hpp"
+#include "mdem/assembly.hpp"
 #include "core/world.hpp"
-#include "scenario/scenario.hpp"
+#include "mdem/scenario.hpp"
 
 #include <cstddef>
 #include <cstdint>

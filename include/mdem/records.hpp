@@ -1,11 +1,13 @@
 // The records a run produces besides its state, as values: how a bond broke and the crack
-// event it leaves, a probe's sample, what a stabilising stage did, and the blocks of the
-// intact bond network. Part of the public API (mdem/mdem.hpp); plain data, no internals.
+// event it leaves, a probe's sample, what a stabilising stage did, a time-series row, the
+// blocks of the intact bond network and the summary's figures. Part of the public API
+// (mdem/mdem.hpp); plain data, no internals.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -86,6 +88,21 @@ struct StabiliseReport {
     double displaced_fraction = 0.0;
 };
 
+// The run's figures at one time-series time (output.timeseries_every): a row of
+// timeseries.csv, whose columns are these fields in order (the crack counts by branch last,
+// after the columns of files written before they were recorded).
+struct TimeSeriesRow {
+    double time = 0.0;           // s
+    double kinetic_energy = 0.0; // J/m
+    std::size_t contacts = 0;
+    double max_speed = 0.0; // m/s
+    double runout = 0.0;    // m
+    std::size_t lost = 0, bonds_intact = 0, cracks_tension = 0, cracks_shear = 0, blocks = 0;
+    double largest_block_fraction = 0.0, displaced_fraction = 0.0;
+    std::size_t cracks_shear_stretched = 0, cracks_shear_compressed = 0,
+                cracks_opened_stretched = 0;
+};
+
 // The blocks of the intact bond network: its connected pieces of at least the minimum size.
 struct BlockStats {
     // Per disk (storage index): its block's rank by size, 0 for the largest; -1 for a disk in
@@ -94,6 +111,33 @@ struct BlockStats {
     std::size_t blocks = 0;        // pieces with at least min_size disks
     std::size_t largest = 0;       // disks in the largest piece
     double largest_fraction = 0.0; // largest / mobile disks
+};
+
+// The figures of a run at one time, as summary.json writes them (docs/outputs.md).
+struct Summary {
+    std::size_t particles = 0; // mobile disks
+    std::uint64_t steps = 0;
+    double sim_time = 0.0;     // s
+    double wall_seconds = 0.0; // of stepping, this process
+    double particle_steps_per_second = 0.0;
+    double kinetic_energy = 0.0; // J/m
+    double runout = 0.0;         // m
+    double deposit_angle_deg = 0.0;
+    // The straight line fitted to the deposit's surface: its range in x (m), its columns,
+    // the highest column (m).
+    double deposit_x_from = 0.0, deposit_x_to = 0.0;
+    std::size_t deposit_columns = 0;
+    double deposit_height_max = 0.0;
+    std::size_t bonds_formed = 0, bonds_intact = 0;
+    std::size_t cracks_tension = 0, cracks_shear = 0, cracks_shear_stretched = 0,
+                cracks_shear_compressed = 0, cracks_opened_stretched = 0;
+    std::size_t blocks = 0;
+    double largest_block_fraction = 0.0, displaced_fraction = 0.0;
+    std::size_t contacts = 0, lost = 0;
+    std::string_view floor;          // "flat" or "rough"
+    double dt = 0.0;                 // s
+    double stability_limit_dt = 0.0; // s, at the start of the run
+    StabiliseReport stabilise;       // ran = false: none
 };
 
 } // namespace mdem

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "core/assembly.hpp"
+#include "mdem/assembly.hpp"
 #include "core/particle_store.hpp"
 #include "io/atomic_file.hpp"
 

@@ -6,6 +6,8 @@
 // it knows no file formats and must not build any content.
 #pragma once
 
+#include "mdem/errors.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -15,13 +17,6 @@
 #include <string_view>
 
 namespace mdem {
-
-// Every failure of the io layer (a file that cannot be read, written or parsed). The
-// message names the file and says what went wrong.
-class IoError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
 
 // Where an encoder puts its bytes, a piece at a time.
 class ByteSink {

@@ -4,6 +4,8 @@
 // from another format or version, truncated or corrupted, is refused with CheckpointError.
 #pragma once
 
+#include "mdem/errors.hpp"
+
 #include "core/world.hpp"
 #include "io/atomic_file.hpp"
 
@@ -19,15 +21,11 @@
 
 namespace mdem {
 
-class CheckpointError : public IoError {
-public:
-    using IoError::IoError;
-};
-
 // 3: breaks counted by branch (tension, shear stretched, shear compressed).
 // 4: the run's own records (probes, cracks with their branch, probe samples, the stability
 // limit of the start, the stabilising report) and its observers' states, in src/run.
-inline constexpr std::uint32_t checkpoint_format = 4;
+// 5: the time-series rows among the run's records (the run directory keeps none of its own).
+inline constexpr std::uint32_t checkpoint_format = 5;
 
 struct Checkpoint {
     WorldState world;

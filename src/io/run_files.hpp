@@ -17,19 +17,7 @@
 
 namespace mdem {
 
-// timeseries.csv: one row per output time. The crack counts by branch come last, after the
-// columns of files written before they were recorded.
-struct TimeSeriesRow {
-    double time = 0.0;           // s
-    double kinetic_energy = 0.0; // J/m
-    std::size_t contacts = 0;
-    double max_speed = 0.0; // m/s
-    double runout = 0.0;    // m
-    std::size_t lost = 0, bonds_intact = 0, cracks_tension = 0, cracks_shear = 0, blocks = 0;
-    double largest_block_fraction = 0.0, displaced_fraction = 0.0;
-    std::size_t cracks_shear_stretched = 0, cracks_shear_compressed = 0,
-                cracks_opened_stretched = 0;
-};
+// timeseries.csv: one row per output time (TimeSeriesRow, mdem/records.hpp).
 inline constexpr std::string_view timeseries_header =
     "time,kinetic_energy,contacts,max_speed,runout,lost,bonds_intact,cracks_tension,"
     "cracks_shear,blocks,largest_block_fraction,displaced_fraction,cracks_shear_stretched,"

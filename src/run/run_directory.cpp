@@ -1,5 +1,7 @@
 #include "run/run_directory.hpp"
 
+#include "run/simulation_impl.hpp"
+
 #include "analysis/deposit.hpp"
 #include "io/assembly_csv.hpp"
 #include "io/atomic_file.hpp"
@@ -215,17 +217,10 @@ RenderScene scene_from(const Scenario &s, const std::string &name) {
     return scene;
 }
 
-RunDirectory::RunDirectory(fs::path dir)
-    : dir_(std::move(dir)), timeseries_(std::string(timeseries_header) + "\n") {}
-
-BlockStats RunDirectory::blocks(const Simulation &sim) const {
-    const World &w = sim.world();
-    return find_blocks(w.particles, w.bonds().bonds(),
-                       static_cast<std::size_t>(sim.scenario().output.block_min_size));
-}
+RunDirectory::RunDirectory(fs::path dir) : dir_(std::move(dir)) {}
 
 void RunDirectory::start(const Simulation &sim) {
-    const World &w = sim.world();
+    const World &w = world_of(sim);
     // The pictures' extent: the box and the floor beyond it, up to above the initial top;
     // their speed scale: the speed of a free fall from that top, sqrt(2 g H).
     double top = 0.0;
@@ -236,16 +231,14 @@ void RunDirectory::start(const Simulation &sim) {
     output(sim, sim.frame_every() != 0, sim.row_every() != 0);
 }
 
-void RunDirectory::output(const Simulation &sim, bool frame, bool row) {
+void RunDirectory::output(const Simulation &sim, bool frame, bool /*row*/) {
     if (frame)
-        write_frame(sim);
-    if (row)
-        add_row(sim);
+        write_frame(sim); // the rows are the Simulation's, written with the tables
 }
 
 void RunDirectory::write_frame(const Simulation &sim) {
     const Scenario &s = sim.scenario();
-    const World &w = sim.world();
+    const World &w = world_of(sim);
     const double t = w.time();
     if (!s.output.render.empty()) {
         fs::create_directories(dir_ / "figures");
@@ -268,7 +261,7 @@ void RunDirectory::write_frame(const Simulation &sim) {
         BlockStats st;
         std::vector<DiskValues> extra;
         if (w.bonds().formed()) {
-            st = blocks(sim);
+            st = sim.blocks();
             extra.emplace_back("block", st.block_of);
         }
         write_piece(dir_ / frame_name("particles", k), particles_piece(w.particles, t, extra));
@@ -285,34 +278,14 @@ void RunDirectory::write_frame(const Simulation &sim) {
     }
 }
 
-void RunDirectory::add_row(const Simulation &sim) {
-    const World &w = sim.world();
-    const BlockStats st = blocks(sim);
-    const auto &bn = w.bonds();
-    TimeSeriesRow r;
-    r.time = w.time();
-    r.kinetic_energy = w.kinetic_energy();
-    r.contacts = w.contact_count();
-    r.max_speed = w.max_speed();
-    r.runout = runout(w.particles, floor_level(sim.scenario()));
-    r.lost = w.lost_count();
-    r.bonds_intact = bn.bonds().size();
-    r.cracks_tension = bn.tension_breaks();
-    r.cracks_shear = bn.shear_breaks();
-    r.blocks = bn.formed() ? st.blocks : 0;
-    r.largest_block_fraction = bn.formed() ? st.largest_fraction : 0.0;
-    r.displaced_fraction =
-        displaced_fraction(w.particles, sim.scenario().output.displaced_threshold);
-    r.cracks_shear_stretched = bn.shear_stretched_breaks();
-    r.cracks_shear_compressed = bn.shear_compressed_breaks();
-    r.cracks_opened_stretched = bn.tension_breaks() + bn.shear_stretched_breaks();
-    timeseries_ += timeseries_line(r);
-}
-
 void RunDirectory::write_tables(const Simulation &sim) const {
     const Scenario &s = sim.scenario();
-    if (sim.row_every())
-        write_file_atomic(dir_ / "timeseries.csv", timeseries_);
+    if (sim.row_every()) {
+        std::string csv = std::string(timeseries_header) + "\n";
+        for (const TimeSeriesRow &r : sim.timeseries())
+            csv += timeseries_line(r);
+        write_file_atomic(dir_ / "timeseries.csv", csv);
+    }
     if (s.bonds.enabled)
         write_file_atomic(dir_ / "cracks.csv", cracks_csv(sim.cracks()));
     if (!s.probes.empty()) {
@@ -327,7 +300,7 @@ void RunDirectory::finish(const Simulation &sim) {
     write_tables(sim);
     if (sim.scenario().output.final_csv) {
         AtomicFileWriter out(dir_ / "final.csv");
-        write_assembly_csv(out, sim.world().particles);
+        write_assembly_csv(out, world_of(sim).particles);
         out.commit();
     }
     write_summary(sim);
@@ -336,48 +309,40 @@ void RunDirectory::finish(const Simulation &sim) {
 void RunDirectory::interrupted(const Simulation &sim) {
     write_tables(sim);
     if (sim.blowup())
-        write_piece(dir_ / "blowup.vtp", particles_piece(sim.world().particles, sim.time()));
+        write_piece(dir_ / "blowup.vtp", particles_piece(world_of(sim).particles, sim.time()));
 }
 
 void RunDirectory::write_summary(const Simulation &sim) const {
-    const Scenario &s = sim.scenario();
-    const World &w = sim.world();
-    const double level = floor_level(s);
-    const SurfaceFit fit = deposit_angle(w.particles, level);
-    const auto n = w.particles.mobile_count();
-    const double wall = sim.wall_seconds();
+    const Summary f = sim.summary();
     nlohmann::ordered_json j;
-    j["particles"] = n;
-    j["steps"] = w.steps();
-    j["sim_time"] = w.time();
-    j["wall_seconds"] = wall;
-    j["particle_steps_per_second"] =
-        static_cast<double>(n) * static_cast<double>(sim.steps_run()) / std::max(wall, 1e-12);
-    j["kinetic_energy"] = w.kinetic_energy();
-    j["runout"] = runout(w.particles, level);
-    j["deposit_angle_deg"] = fit.angle_deg;
-    j["deposit_fit"] = {{"x_from", fit.x_from},
-                        {"x_to", fit.x_to},
-                        {"columns", fit.points},
-                        {"height_max", fit.height_max}};
-    const BlockStats st = blocks(sim);
-    const auto &bn = w.bonds();
-    j["bonds_formed"] = bn.formed_count();
-    j["bonds_intact"] = bn.bonds().size();
-    j["cracks_tension"] = bn.tension_breaks();
-    j["cracks_shear"] = bn.shear_breaks();
-    j["cracks_shear_stretched"] = bn.shear_stretched_breaks();
-    j["cracks_shear_compressed"] = bn.shear_compressed_breaks();
-    j["cracks_opened_stretched"] = bn.tension_breaks() + bn.shear_stretched_breaks();
-    j["blocks"] = bn.formed() ? st.blocks : 0;
-    j["largest_block_fraction"] = bn.formed() ? st.largest_fraction : 0.0;
-    j["displaced_fraction"] = displaced_fraction(w.particles, s.output.displaced_threshold);
-    j["contacts"] = w.contact_count();
-    j["lost"] = w.lost_count();
-    j["floor"] = name(s.box.floor);
-    j["dt"] = s.run.dt;
-    j["stability_limit_dt"] = sim.stability_limit();
-    if (const StabiliseReport &stage = sim.stabilised(); stage.ran)
+    j["particles"] = f.particles;
+    j["steps"] = f.steps;
+    j["sim_time"] = f.sim_time;
+    j["wall_seconds"] = f.wall_seconds;
+    j["particle_steps_per_second"] = f.particle_steps_per_second;
+    j["kinetic_energy"] = f.kinetic_energy;
+    j["runout"] = f.runout;
+    j["deposit_angle_deg"] = f.deposit_angle_deg;
+    j["deposit_fit"] = {{"x_from", f.deposit_x_from},
+                        {"x_to", f.deposit_x_to},
+                        {"columns", f.deposit_columns},
+                        {"height_max", f.deposit_height_max}};
+    j["bonds_formed"] = f.bonds_formed;
+    j["bonds_intact"] = f.bonds_intact;
+    j["cracks_tension"] = f.cracks_tension;
+    j["cracks_shear"] = f.cracks_shear;
+    j["cracks_shear_stretched"] = f.cracks_shear_stretched;
+    j["cracks_shear_compressed"] = f.cracks_shear_compressed;
+    j["cracks_opened_stretched"] = f.cracks_opened_stretched;
+    j["blocks"] = f.blocks;
+    j["largest_block_fraction"] = f.largest_block_fraction;
+    j["displaced_fraction"] = f.displaced_fraction;
+    j["contacts"] = f.contacts;
+    j["lost"] = f.lost;
+    j["floor"] = f.floor;
+    j["dt"] = f.dt;
+    j["stability_limit_dt"] = f.stability_limit_dt;
+    if (const StabiliseReport &stage = f.stabilise; stage.ran)
         j["stabilise"] = {
             {"duration", stage.duration},   {"at_rest", stage.at_rest},
             {"end_speed", stage.end_speed}, {"bonds_start", stage.bonds_start},
@@ -394,7 +359,6 @@ std::string RunDirectory::save_state() const {
     put_frames(w, particle_frames_);
     put_frames(w, bond_frames_);
     put_frames(w, crack_frames_);
-    w.put_string(timeseries_);
     w.put(render_zmax_);
     w.put(render_speed_max_);
     return out;
@@ -405,7 +369,6 @@ void RunDirectory::restore_state(const std::string &bytes) {
     particle_frames_ = get_frames(r);
     bond_frames_ = get_frames(r);
     crack_frames_ = get_frames(r);
-    timeseries_ = r.get_string();
     render_zmax_ = r.get<double>();
     render_speed_max_ = r.get<double>();
     if (!r.at_end())

@@ -7,8 +7,8 @@
 #pragma once
 
 #include "analysis/blocks.hpp"
+#include "mdem/simulation.hpp"
 #include "render/renderer.hpp"
-#include "run/simulation.hpp"
 
 #include <cstdint>
 #include <filesystem>
@@ -48,11 +48,9 @@ public:
     const std::filesystem::path &dir() const { return dir_; }
     // The tables as they stand (an interrupted or failed run keeps what it had).
     void write_tables(const Simulation &sim) const;
-    BlockStats blocks(const Simulation &sim) const;
 
 private:
     void write_frame(const Simulation &sim);
-    void add_row(const Simulation &sim);
     void write_summary(const Simulation &sim) const;
 
     std::filesystem::path dir_;
@@ -60,7 +58,6 @@ private:
     // Pictures while the run goes (output.render): the fixed extent and colour scale chosen
     // at the start so that every picture of the run compares.
     double render_zmax_ = 0.0, render_speed_max_ = 0.0;
-    std::string timeseries_;
 };
 
 } // namespace mdem

@@ -1,4 +1,8 @@
-#include "run/simulation.hpp"
+#include "run/simulation_impl.hpp"
+
+#include "analysis/blocks.hpp"
+#include "analysis/deposit.hpp"
+#include "run/run_directory.hpp"
 
 #include "io/atomic_file.hpp"
 #include "io/checkpoint.hpp"
@@ -67,6 +71,33 @@ std::vector<ProbeSample> get_samples(ByteReader &r) {
     return out;
 }
 
+// The time-series rows: the doubles, then the counts, of each.
+void put_rows(ByteWriter &w, const std::vector<TimeSeriesRow> &rows) {
+    w.put<std::uint64_t>(rows.size());
+    for (const TimeSeriesRow &r : rows) {
+        for (const double v : {r.time, r.kinetic_energy, r.max_speed, r.runout,
+                               r.largest_block_fraction, r.displaced_fraction})
+            w.put(v);
+        for (const std::size_t v :
+             {r.contacts, r.lost, r.bonds_intact, r.cracks_tension, r.cracks_shear, r.blocks,
+              r.cracks_shear_stretched, r.cracks_shear_compressed, r.cracks_opened_stretched})
+            w.put<std::uint64_t>(v);
+    }
+}
+std::vector<TimeSeriesRow> get_rows(ByteReader &r) {
+    std::vector<TimeSeriesRow> out(r.get_count(6 * 8 + 9 * 8));
+    for (TimeSeriesRow &row : out) {
+        for (double *v : {&row.time, &row.kinetic_energy, &row.max_speed, &row.runout,
+                          &row.largest_block_fraction, &row.displaced_fraction})
+            *v = r.get<double>();
+        for (std::size_t *v : {&row.contacts, &row.lost, &row.bonds_intact, &row.cracks_tension,
+                               &row.cracks_shear, &row.blocks, &row.cracks_shear_stretched,
+                               &row.cracks_shear_compressed, &row.cracks_opened_stretched})
+            *v = static_cast<std::size_t>(r.get<std::uint64_t>());
+    }
+    return out;
+}
+
 BuildProgress stage_progress(const SimulationOptions &opt, std::string_view name) {
     return [&opt, name](double t, double v) {
         if (opt.progress)
@@ -76,81 +107,250 @@ BuildProgress stage_progress(const SimulationOptions &opt, std::string_view name
 
 } // namespace
 
-Simulation::Simulation(Scenario s, const SimulationOptions &opt) : s_(std::move(s)) {
+Simulation::Impl::Impl() = default;
+Simulation::Impl::~Impl() = default;
+
+Simulation::Simulation(Scenario s, const SimulationOptions &opt) : impl_(std::make_unique<Impl>()) {
+    impl_->s = std::move(s);
     std::vector<std::string> packing_warnings;
-    const Assembly assembly = make_assembly(s_, stage_progress(opt, "settling the packing"),
+    const Assembly assembly = make_assembly(impl_->s, stage_progress(opt, "settling the packing"),
                                             opt.force, &packing_warnings);
     start(assembly, opt);
-    warnings_.insert(warnings_.begin(), packing_warnings.begin(), packing_warnings.end());
+    auto &warnings = impl_->warnings;
+    warnings.insert(warnings.begin(), packing_warnings.begin(), packing_warnings.end());
 }
 
 Simulation::Simulation(Scenario s, const Assembly &assembly, const SimulationOptions &opt)
-    : s_(std::move(s)) {
+    : impl_(std::make_unique<Impl>()) {
+    impl_->s = std::move(s);
     start(assembly, opt);
 }
 
+Simulation::Simulation(Simulation &&) noexcept = default;
+Simulation &Simulation::operator=(Simulation &&) noexcept = default;
+Simulation::~Simulation() = default;
+
 void Simulation::start(const Assembly &assembly, const SimulationOptions &opt) {
-    BuiltWorld built = build_world(s_, assembly, opt.force);
-    stability_limit_ = built.limit.dt;
-    warnings_ = std::move(built.warnings);
-    world_.emplace(std::move(built.world));
-    stabilised_ = stabilise(s_, *world_, stage_progress(opt, "stabilising"));
-    drive_base_layer(s_, *world_);
-    probes_ = resolve_probes(s_, *world_);
+    Impl &m = *impl_;
+    BuiltWorld built = build_world(m.s, assembly, opt.force);
+    m.stability_limit = built.limit.dt;
+    m.warnings = std::move(built.warnings);
+    m.world.emplace(std::move(built.world));
+    m.stabilised = stabilise(m.s, *m.world, stage_progress(opt, "stabilising"));
+    drive_base_layer(m.s, *m.world);
+    m.probes = resolve_probes(m.s, *m.world);
     schedule();
+    if (m.row_every)
+        record_row(); // the row of t = 0
 }
 
-Simulation::Simulation(const ResumeFrom &from) : resumed_(true) {
-    s_ = load_scenario(from.scenario_toml.string());
+Simulation::Simulation(const ResumeFrom &from) : impl_(std::make_unique<Impl>()) {
+    Impl &m = *impl_;
+    m.resumed = true;
+    m.s = load_scenario(from.scenario_toml.string());
     Checkpoint c = load_checkpoint(from.checkpoint, std::string(mdem::version));
-    world_.emplace(world_def(s_));
+    m.world.emplace(world_def(m.s));
     try {
-        world_->restore(std::move(c.world));
+        m.world->restore(std::move(c.world));
     } catch (const std::invalid_argument &e) {
         throw ScenarioError(from.checkpoint.string() + ": does not fit " +
                             from.scenario_toml.string() + ": " + e.what());
     }
     restore_state(c.extra, from.checkpoint.string());
-    const auto &p = world_->particles;
-    bool probes_fit = probes_.size() == s_.probes.size();
-    for (std::size_t n = 0; probes_fit && n < probes_.size(); ++n)
-        probes_fit = probes_[n] < p.size() && !p.fixed[probes_[n]] &&
-                     (s_.probes[n].id < 0 || p.id[probes_[n]] == s_.probes[n].id);
+    const auto &p = m.world->particles;
+    bool probes_fit = m.probes.size() == m.s.probes.size();
+    for (std::size_t n = 0; probes_fit && n < m.probes.size(); ++n)
+        probes_fit = m.probes[n] < p.size() && !p.fixed[m.probes[n]] &&
+                     (m.s.probes[n].id < 0 || p.id[m.probes[n]] == m.s.probes[n].id);
     if (!probes_fit)
         throw ScenarioError(from.checkpoint.string() + ": its probes do not match " +
                             from.scenario_toml.string());
     schedule();
 }
 
-void Simulation::schedule() {
-    frame_every_ = s_.output.vtk ? steps_between(s_.output.every, s_.run.dt) : 0;
-    row_every_ = s_.output.timeseries ? steps_between(s_.output.timeseries_every, s_.run.dt) : 0;
+Simulation Simulation::resume(const fs::path &scenario_toml, const fs::path &checkpoint) {
+    return Simulation(ResumeFrom{scenario_toml, checkpoint});
 }
 
+void Simulation::schedule() {
+    Impl &m = *impl_;
+    m.frame_every = m.s.output.vtk ? steps_between(m.s.output.every, m.s.run.dt) : 0;
+    m.row_every =
+        m.s.output.timeseries ? steps_between(m.s.output.timeseries_every, m.s.run.dt) : 0;
+}
+
+const Scenario &Simulation::scenario() const {
+    return impl_->s;
+}
+double Simulation::time() const {
+    return impl_->world->time();
+}
+std::uint64_t Simulation::steps() const {
+    return impl_->world->steps();
+}
+double Simulation::dt() const {
+    return impl_->s.run.dt;
+}
 std::uint64_t Simulation::total_steps() const {
-    return static_cast<std::uint64_t>(std::llround(s_.run.duration / s_.run.dt));
+    return static_cast<std::uint64_t>(std::llround(impl_->s.run.duration / impl_->s.run.dt));
+}
+double Simulation::stability_limit() const {
+    return impl_->stability_limit;
+}
+const StabiliseReport &Simulation::stabilised() const {
+    return impl_->stabilised;
+}
+const std::vector<std::string> &Simulation::warnings() const {
+    return impl_->warnings;
+}
+
+std::size_t Simulation::size() const {
+    return impl_->world->particles.size();
+}
+std::span<const double> Simulation::x() const {
+    return impl_->world->particles.x;
+}
+std::span<const double> Simulation::z() const {
+    return impl_->world->particles.z;
+}
+std::span<const double> Simulation::vx() const {
+    return impl_->world->particles.vx;
+}
+std::span<const double> Simulation::vz() const {
+    return impl_->world->particles.vz;
+}
+std::span<const double> Simulation::rotation() const {
+    return impl_->world->particles.theta;
+}
+std::span<const double> Simulation::angular_velocity() const {
+    return impl_->world->particles.omega;
+}
+std::span<const double> Simulation::radius() const {
+    return impl_->world->particles.r;
+}
+std::span<const std::int64_t> Simulation::ids() const {
+    return impl_->world->particles.id;
+}
+std::span<const std::uint8_t> Simulation::fixed() const {
+    return impl_->world->particles.fixed;
+}
+std::span<const std::uint8_t> Simulation::active() const {
+    return impl_->world->particles.active;
+}
+
+std::vector<BondPair> Simulation::bonds() const {
+    const auto &list = impl_->world->bonds().bonds();
+    std::vector<BondPair> out;
+    out.reserve(list.size());
+    for (const Bond &b : list)
+        out.push_back({b.i, b.j});
+    return out;
+}
+
+BlockStats Simulation::blocks() const {
+    const World &w = *impl_->world;
+    return find_blocks(w.particles, w.bonds().bonds(),
+                       static_cast<std::size_t>(impl_->s.output.block_min_size));
+}
+
+Summary Simulation::summary() const {
+    const Impl &m = *impl_;
+    const World &w = *m.world;
+    const double level = floor_level(m.s);
+    const SurfaceFit fit = deposit_angle(w.particles, level);
+    Summary r;
+    r.particles = w.particles.mobile_count();
+    r.steps = w.steps();
+    r.sim_time = w.time();
+    r.wall_seconds = m.wall;
+    r.particle_steps_per_second = static_cast<double>(r.particles) *
+                                  static_cast<double>(m.steps_run) / std::max(m.wall, 1e-12);
+    r.kinetic_energy = w.kinetic_energy();
+    r.runout = runout(w.particles, level);
+    r.deposit_angle_deg = fit.angle_deg;
+    r.deposit_x_from = fit.x_from;
+    r.deposit_x_to = fit.x_to;
+    r.deposit_columns = fit.points;
+    r.deposit_height_max = fit.height_max;
+    const BlockStats st = blocks();
+    const auto &bn = w.bonds();
+    r.bonds_formed = bn.formed_count();
+    r.bonds_intact = bn.bonds().size();
+    r.cracks_tension = bn.tension_breaks();
+    r.cracks_shear = bn.shear_breaks();
+    r.cracks_shear_stretched = bn.shear_stretched_breaks();
+    r.cracks_shear_compressed = bn.shear_compressed_breaks();
+    r.cracks_opened_stretched = bn.tension_breaks() + bn.shear_stretched_breaks();
+    r.blocks = bn.formed() ? st.blocks : 0;
+    r.largest_block_fraction = bn.formed() ? st.largest_fraction : 0.0;
+    r.displaced_fraction = displaced_fraction(w.particles, m.s.output.displaced_threshold);
+    r.contacts = w.contact_count();
+    r.lost = w.lost_count();
+    r.floor = name(m.s.box.floor);
+    r.dt = m.s.run.dt;
+    r.stability_limit_dt = m.stability_limit;
+    r.stabilise = m.stabilised;
+    return r;
+}
+
+const std::vector<CrackEvent> &Simulation::cracks() const {
+    return impl_->cracks;
+}
+std::span<const CrackEvent> Simulation::cracks_since(std::size_t mark) const {
+    const auto &c = impl_->cracks;
+    return std::span<const CrackEvent>(c).subspan(std::min(mark, c.size()));
+}
+const std::vector<ProbeSample> &Simulation::probe_samples() const {
+    return impl_->samples;
+}
+const std::vector<TimeSeriesRow> &Simulation::timeseries() const {
+    return impl_->rows;
+}
+const std::vector<std::size_t> &Simulation::probes() const {
+    return impl_->probes;
+}
+std::uint64_t Simulation::frame_every() const {
+    return impl_->frame_every;
+}
+std::uint64_t Simulation::row_every() const {
+    return impl_->row_every;
 }
 
 void Simulation::add_observer(Observer &o) {
-    if (resumed_) {
+    Impl &m = *impl_;
+    if (m.resumed) {
         // The observer takes back the state it saved, in the order added (one added anew
         // to a resumed run has none, and sees the run from here on).
-        if (const std::size_t k = observers_.size(); k < pending_states_.size())
-            o.restore_state(pending_states_[k]);
+        if (const std::size_t k = m.observers.size(); k < m.pending_states.size())
+            o.restore_state(m.pending_states[k]);
     } else {
         o.start(*this);
     }
-    observers_.push_back(&o);
+    m.observers.push_back(&o);
+}
+
+void Simulation::write_run(const fs::path &dir, bool overwrite) {
+    Impl &m = *impl_;
+    prepare_run_directory(dir, overwrite);
+    write_file_atomic(dir / "scenario.toml", resolved_scenario_text(m.s));
+    auto owned = std::make_unique<RunDirectory>(dir);
+    RunDirectory &d = *owned;
+    d.start(*this);
+    m.observers.push_back(&d);
+    m.run_dirs.push_back(std::move(owned));
+    checkpoint(dir / "checkpoint.bin");
+    d.finish(*this);
 }
 
 void Simulation::record_probes() {
-    const World &w = *world_;
+    Impl &m = *impl_;
+    const World &w = *m.world;
     const std::uint64_t k = w.steps();
     const auto &p = w.particles;
-    for (std::size_t n = 0; n < probes_.size(); ++n) {
-        if (k % static_cast<std::uint64_t>(s_.probes[n].every) != 0)
+    for (std::size_t n = 0; n < m.probes.size(); ++n) {
+        if (k % static_cast<std::uint64_t>(m.s.probes[n].every) != 0)
             continue;
-        const std::size_t i = probes_[n];
+        const std::size_t i = m.probes[n];
         // Position and velocity at the end of the step just taken; the acceleration of
         // eq. 13 that took the disk through it (the forces at its start, gravity, and the
         // inertial input's -a(t)). A disk driven by the base is where the base puts it.
@@ -166,130 +366,210 @@ void Simulation::record_probes() {
             smp.ax = p.fx[i] * p.inv_m[i] + w.def().gx - (inertial ? w.base_acceleration() : 0.0);
             smp.az = p.fz[i] * p.inv_m[i] + w.def().gz;
         }
-        samples_.push_back(smp);
+        m.samples.push_back(smp);
     }
 }
 
-void Simulation::step() {
-    World &w = *world_;
+void Simulation::record_row() {
+    Impl &m = *impl_;
+    const World &w = *m.world;
+    const auto &bn = w.bonds();
+    const BlockStats st = blocks();
+    TimeSeriesRow r;
+    r.time = w.time();
+    r.kinetic_energy = w.kinetic_energy();
+    r.contacts = w.contact_count();
+    r.max_speed = w.max_speed();
+    r.runout = runout(w.particles, floor_level(m.s));
+    r.lost = w.lost_count();
+    r.bonds_intact = bn.bonds().size();
+    r.cracks_tension = bn.tension_breaks();
+    r.cracks_shear = bn.shear_breaks();
+    r.blocks = bn.formed() ? st.blocks : 0;
+    r.largest_block_fraction = bn.formed() ? st.largest_fraction : 0.0;
+    r.displaced_fraction = displaced_fraction(w.particles, m.s.output.displaced_threshold);
+    r.cracks_shear_stretched = bn.shear_stretched_breaks();
+    r.cracks_shear_compressed = bn.shear_compressed_breaks();
+    r.cracks_opened_stretched = bn.tension_breaks() + bn.shear_stretched_breaks();
+    m.rows.push_back(r);
+}
+
+void Simulation::one_step() {
+    Impl &m = *impl_;
+    World &w = *m.world;
     w.step();
-    cracks_.insert(cracks_.end(), w.step_events().begin(), w.step_events().end());
+    m.cracks.insert(m.cracks.end(), w.step_events().begin(), w.step_events().end());
     record_probes();
     const std::uint64_t k = w.steps();
-    const bool frame = frame_every_ && k % frame_every_ == 0;
-    const bool row = row_every_ && k % row_every_ == 0;
+    const bool frame = m.frame_every && k % m.frame_every == 0;
+    const bool row = m.row_every && k % m.row_every == 0;
+    if (row)
+        record_row();
     if (frame || row)
-        for (Observer *o : observers_)
+        for (Observer *o : m.observers)
             o->output(*this, frame, row);
 }
 
 bool Simulation::check_blowup() {
-    const World &w = *world_;
+    Impl &m = *impl_;
+    const World &w = *m.world;
     const auto b = w.find_blowup();
     if (!b)
         return false;
-    const double dt = s_.run.dt;
+    const double dt = m.s.run.dt;
+    const double limit = m.stability_limit;
     BlowupReport r;
     r.step = w.steps();
     r.time = w.time();
     r.disk_id = w.particles.id[b->disk];
     r.what = b->what;
-    r.cause = dt > stability_limit_
+    r.cause = dt > limit
                   ? "run.dt " + fixed_decimals(dt * 1e3, 4) + " ms is above the stability limit " +
-                        fixed_decimals(stability_limit_ * 1e3, 4) + " ms (forced): reduce run.dt"
+                        fixed_decimals(limit * 1e3, 4) + " ms (forced): reduce run.dt"
                   : "run.dt " + fixed_decimals(dt * 1e3, 4) + " ms against a stability limit of " +
-                        fixed_decimals(stability_limit_ * 1e3, 4) +
+                        fixed_decimals(limit * 1e3, 4) +
                         " ms at the start: more contacts per disk than then, or an overlap too "
                         "deep (disks placed inside each other); reduce run.dt or check the "
                         "packing";
-    blowup_ = std::move(r);
+    m.blowup = std::move(r);
     return true;
 }
 
-RunEnd Simulation::run(const RunControl &control) {
+const std::optional<BlowupReport> &Simulation::blowup() const {
+    return impl_->blowup;
+}
+double Simulation::wall_seconds() const {
+    return impl_->wall;
+}
+std::uint64_t Simulation::steps_run() const {
+    return impl_->steps_run;
+}
+void Simulation::request_stop() {
+    impl_->stop.store(true, std::memory_order_relaxed);
+}
+bool Simulation::stop_requested() const {
+    return impl_->stop.load(std::memory_order_relaxed);
+}
+
+// The end of the run: the checkpoints first, since the observers write summary.json last,
+// whose presence says the run finished (docs/guarantees.md).
+void Simulation::reached_end(const RunControl *control) {
+    Impl &m = *impl_;
+    if (control && !control->checkpoint.empty())
+        checkpoint(control->checkpoint);
+    for (const auto &d : m.run_dirs)
+        checkpoint(d->dir() / "checkpoint.bin");
+    for (Observer *o : m.observers)
+        o->finish(*this);
+}
+
+RunEnd Simulation::advance(std::uint64_t target, const RunControl *control) {
+    Impl &m = *impl_;
     const std::uint64_t total = total_steps();
-    const std::uint64_t ckpt_every = steps_between(s_.output.checkpoint_every, s_.run.dt);
-    const std::uint64_t first = world_->steps() + 1;
+    const std::uint64_t ckpt_every =
+        control ? steps_between(m.s.output.checkpoint_every, m.s.run.dt) : 0;
+    const bool checkpoints = control && !control->checkpoint.empty();
+    const std::uint64_t first = m.world->steps() + 1;
     const auto t0 = std::chrono::steady_clock::now();
     const auto elapsed = [&] {
         return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     };
-    const auto stopped = [&](RunEnd why) {
-        wall_ = elapsed();
-        steps_run_ = world_->steps() + 1 - first;
-        if (why != RunEnd::blew_up && !control.checkpoint.empty())
-            checkpoint(control.checkpoint);
-        for (Observer *o : observers_)
-            o->interrupted(*this);
+    const auto returned = [&](RunEnd why) {
+        m.wall += elapsed();
+        m.steps_run += m.world->steps() + 1 - first;
         return why;
     };
-    for (std::uint64_t k = first; k <= total; ++k) {
-        step();
+    for (std::uint64_t k = first; k <= target; ++k) {
+        one_step();
         if ((k % 16 == 0 || k == total) && check_blowup())
-            return stopped(RunEnd::blew_up);
-        if (ckpt_every && k % ckpt_every == 0 && k != total && !control.checkpoint.empty())
-            checkpoint(control.checkpoint);
-        if (stop_requested())
-            return stopped(RunEnd::stop_requested);
-        if (k == control.stop_at_step)
-            return stopped(RunEnd::stop_at);
-        if ((k & 255U) == 0 && control.progress)
-            control.progress(*this, static_cast<double>(k - first + 1) / std::max(elapsed(), 1e-9));
+            return returned(RunEnd::blew_up);
+        if (k == total) {
+            reached_end(control); // the loop ends here, unless asked for steps past the end
+            continue;
+        }
+        if (checkpoints && ckpt_every && k % ckpt_every == 0)
+            checkpoint(control->checkpoint);
+        if (m.stop.exchange(false, std::memory_order_relaxed))
+            return returned(RunEnd::stop_requested);
+        if (control && k == control->stop_at_step)
+            return returned(RunEnd::stop_at);
+        if (control && (k & 255U) == 0 && control->progress)
+            control->progress(*this,
+                              static_cast<double>(k - first + 1) / std::max(elapsed(), 1e-9));
     }
-    wall_ = elapsed();
-    steps_run_ = total >= first ? total - first + 1 : 0;
-    // The checkpoint first: the observers write summary.json last, whose presence says the
-    // run finished (docs/guarantees.md).
-    if (!control.checkpoint.empty())
-        checkpoint(control.checkpoint);
-    for (Observer *o : observers_)
-        o->finish(*this);
-    return RunEnd::finished;
+    return returned(RunEnd::finished);
+}
+
+RunEnd Simulation::step(std::uint64_t n) {
+    return advance(steps() + n, nullptr);
+}
+
+RunEnd Simulation::run_until(double t) {
+    const double k = std::round(t / impl_->s.run.dt);
+    return k <= static_cast<double>(steps()) ? RunEnd::finished
+                                             : advance(static_cast<std::uint64_t>(k), nullptr);
+}
+
+RunEnd Simulation::run(const RunControl &control) {
+    const RunEnd why = advance(total_steps(), &control);
+    if (why != RunEnd::finished) {
+        if (why != RunEnd::blew_up && !control.checkpoint.empty())
+            checkpoint(control.checkpoint);
+        for (Observer *o : impl_->observers)
+            o->interrupted(*this);
+    }
+    return why;
 }
 
 std::string Simulation::save_state() const {
+    const Impl &m = *impl_;
     std::string out;
     StringSink sink(out);
     ByteWriter w(sink);
-    w.put_vector(probes_);
-    put_cracks(w, cracks_);
-    put_samples(w, samples_);
-    w.put(stability_limit_);
-    w.put<std::uint8_t>(stabilised_.ran ? 1 : 0);
-    w.put(stabilised_.duration);
-    w.put<std::uint8_t>(stabilised_.at_rest ? 1 : 0);
-    w.put(stabilised_.end_speed);
-    w.put<std::uint64_t>(stabilised_.bonds_start);
-    w.put<std::uint64_t>(stabilised_.bonds_end);
-    w.put(stabilised_.displaced_fraction);
-    w.put<std::uint64_t>(observers_.size());
-    for (const Observer *o : observers_)
+    w.put_vector(m.probes);
+    put_cracks(w, m.cracks);
+    put_samples(w, m.samples);
+    put_rows(w, m.rows);
+    w.put(m.stability_limit);
+    const StabiliseReport &st = m.stabilised;
+    w.put<std::uint8_t>(st.ran ? 1 : 0);
+    w.put(st.duration);
+    w.put<std::uint8_t>(st.at_rest ? 1 : 0);
+    w.put(st.end_speed);
+    w.put<std::uint64_t>(st.bonds_start);
+    w.put<std::uint64_t>(st.bonds_end);
+    w.put(st.displaced_fraction);
+    w.put<std::uint64_t>(m.observers.size());
+    for (const Observer *o : m.observers)
         w.put_string(o->save_state());
     return out;
 }
 
 void Simulation::restore_state(const std::string &bytes, const std::string &source) {
+    Impl &m = *impl_;
     ByteReader r(bytes, source);
-    probes_ = r.get_vector<std::size_t>();
-    cracks_ = get_cracks(r);
-    samples_ = get_samples(r);
-    stability_limit_ = r.get<double>();
-    stabilised_.ran = r.get<std::uint8_t>() != 0;
-    stabilised_.duration = r.get<double>();
-    stabilised_.at_rest = r.get<std::uint8_t>() != 0;
-    stabilised_.end_speed = r.get<double>();
-    stabilised_.bonds_start = static_cast<std::size_t>(r.get<std::uint64_t>());
-    stabilised_.bonds_end = static_cast<std::size_t>(r.get<std::uint64_t>());
-    stabilised_.displaced_fraction = r.get<double>();
-    pending_states_.resize(r.get_count(8));
-    for (std::string &st : pending_states_)
-        st = r.get_string();
+    m.probes = r.get_vector<std::size_t>();
+    m.cracks = get_cracks(r);
+    m.samples = get_samples(r);
+    m.rows = get_rows(r);
+    m.stability_limit = r.get<double>();
+    StabiliseReport &st = m.stabilised;
+    st.ran = r.get<std::uint8_t>() != 0;
+    st.duration = r.get<double>();
+    st.at_rest = r.get<std::uint8_t>() != 0;
+    st.end_speed = r.get<double>();
+    st.bonds_start = static_cast<std::size_t>(r.get<std::uint64_t>());
+    st.bonds_end = static_cast<std::size_t>(r.get<std::uint64_t>());
+    st.displaced_fraction = r.get<double>();
+    m.pending_states.resize(r.get_count(8));
+    for (std::string &s : m.pending_states)
+        s = r.get_string();
     if (!r.at_end())
         r.fail("run data after the end");
 }
 
 void Simulation::checkpoint(const fs::path &path) const {
-    save_checkpoint(path, world_->state(), save_state(), std::string(mdem::version));
+    save_checkpoint(path, impl_->world->state(), save_state(), std::string(mdem::version));
 }
 
 } // namespace mdem

@@ -7,8 +7,8 @@
 
 #include "core/world.hpp"
 #include "mdem/records.hpp"
+#include "mdem/scenario.hpp"
 #include "scenario/builder.hpp"
-#include "scenario/scenario.hpp"
 
 namespace mdem {
 

@@ -3,11 +3,13 @@
 // contact law. Settling is run here with the core; nothing is written to disk.
 #pragma once
 
+#include "mdem/errors.hpp"
+
 #include "mdem/records.hpp"
 
-#include "core/assembly.hpp"
 #include "core/world.hpp"
-#include "scenario/scenario.hpp"
+#include "mdem/assembly.hpp"
+#include "mdem/scenario.hpp"
 
 #include <cstdint>
 #include <functional>
@@ -15,13 +17,6 @@
 #include <vector>
 
 namespace mdem {
-
-// A scenario that cannot be built (a packing that does not fit, that does not settle, an
-// unstable time step). The message names the scenario file and the key at fault.
-class BuildError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
 
 // Radii from a normal distribution truncated to [min, max] (values outside are drawn again),
 // from a 64-bit Mersenne Twister seeded with `seed` and a Box-Muller transform, so the

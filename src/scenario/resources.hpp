@@ -3,7 +3,7 @@
 // machine is refused up front instead of failing hours in.
 #pragma once
 
-#include "scenario/scenario.hpp"
+#include "mdem/scenario.hpp"
 
 #include <cstdint>
 

@@ -293,3 +293,66 @@ std::string scenario_to_toml(const Scenario &s) {
 }
 
 } // namespace mdem
+
+namespace mdem {
+
+Scenario Scenario::load(const std::string &path, const std::vector<std::string> &overrides) {
+    return load_scenario(path, overrides);
+}
+
+Scenario Scenario::from_toml(const std::string &text, const std::string &source_name,
+                             const std::vector<std::string> &overrides) {
+    return scenario_from_string(text, source_name, overrides);
+}
+
+void Scenario::set(std::string_view key, std::string_view value_text) {
+    Scenario changed = *this;
+    try {
+        schema::Reader<Scenario> reader(scenario_schema(), changed);
+        reader.read_override(std::string(key) + "=" + std::string(value_text), {});
+        reader.check_across();
+    } catch (const schema::Error &e) {
+        throw ScenarioError(e.what());
+    }
+    *this = std::move(changed);
+}
+
+void Scenario::set(std::string_view key, double v) {
+    set(key, schema::value_text(v));
+}
+void Scenario::set(std::string_view key, std::int64_t v) {
+    set(key, schema::value_text(v));
+}
+void Scenario::set(std::string_view key, bool v) {
+    set(key, schema::value_text(v));
+}
+
+Scenario::Value Scenario::get(std::string_view key) const {
+    if (!scenario_schema().index().find_key(key)) {
+        // The message of `--set` for a key that is not one.
+        Scenario copy = *this;
+        copy.set(key, std::string_view("0"));
+    }
+    const toml::table document = schema::parse_document(scenario_to_toml(*this), name);
+    const toml::node_view<const toml::node> node = document.at_path(key);
+    if (const auto *b = node.as_boolean())
+        return b->get();
+    if (const auto *i = node.as_integer())
+        return i->get();
+    if (const auto *d = node.as_floating_point())
+        return d->get();
+    if (const auto *s = node.as_string())
+        return s->get();
+    throw ScenarioError(std::string(key) + ": not a value of the scenario");
+}
+
+std::vector<std::string> Scenario::keys() {
+    const auto &paths = scenario_schema().index().keys();
+    return {paths.begin(), paths.end()};
+}
+
+std::string Scenario::toml() const {
+    return scenario_to_toml(*this);
+}
+
+} // namespace mdem

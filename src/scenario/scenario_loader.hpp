@@ -5,7 +5,9 @@
 // The format is described in docs/scenario.md.
 #pragma once
 
-#include "scenario/scenario.hpp"
+#include "mdem/errors.hpp"
+
+#include "mdem/scenario.hpp"
 
 #include <cstddef>
 #include <stdexcept>
@@ -13,13 +15,6 @@
 #include <vector>
 
 namespace mdem {
-
-// A scenario that cannot be read; what() is the full user-facing message, e.g.
-// "cliff.toml: contact.kn: must be > 0 (got -5)".
-class ScenarioError : public std::runtime_error {
-public:
-    using std::runtime_error::runtime_error;
-};
 
 // Scenario files larger than this are refused.
 inline constexpr std::size_t max_scenario_file_bytes = std::size_t{1} << 20;

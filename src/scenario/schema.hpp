@@ -6,7 +6,7 @@
 // particular format (scenario_loader.cpp holds mdem's table) and opens no file.
 #pragma once
 
-#include "scenario/words.hpp"
+#include "mdem/words.hpp"
 
 #include <toml++/toml.h>
 

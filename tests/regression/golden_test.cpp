@@ -5,7 +5,7 @@
 // say so in the commit, with the physics check of docs/validation.md. With MDEM_REGEN_GOLDEN
 // set to anything else (left in a shell's environment, say), or under CI, the test fails:
 // a run of the suite never rewrites the file, and never passes without comparing.
-#include "run/simulation.hpp"
+#include "run/simulation_impl.hpp"
 #include "scenario/scenario_loader.hpp"
 #include "support/skip.hpp"
 
@@ -47,7 +47,7 @@ std::uint64_t hash_state(const World &w) {
 std::uint64_t run(const std::string &example, const std::vector<std::string> &sets) {
     Simulation sim(load_scenario(std::string(MDEM_SOURCE_DIR) + "/examples/" + example, sets));
     EXPECT_EQ(sim.run(), RunEnd::finished) << example;
-    return hash_state(sim.world());
+    return hash_state(world_of(sim));
 }
 
 std::map<std::string, std::string> read_golden() {

@@ -1,17 +1,20 @@
 // Scenario is a validated description of one run: every value of the paper's Table 1 as a
-// default, overridden by a TOML file and by command-line `--set key=value` pairs. It holds
-// only data; scenario_loader.hpp reads and checks it, builder.hpp turns it into a World. A
+// default, overridden by a TOML file and by `--set key=value` pairs (Scenario::load, set). It
+// is plain data with a few functions to read, change and write it as TOML (docs/scenario.md
+// lists every key); a Simulation turns it into a world and runs it. Part of the public API. A
 // choice among words (packing.method, box.floor, ...) is an enum, its words listed once in the
 // words() overload after its struct (words.hpp: name() and from_name()).
 // Every part compares member by member (==), so that a scenario written and read back can be
 // compared with the one written, whatever the keys the format has.
 #pragma once
 
-#include "scenario/words.hpp"
+#include "mdem/words.hpp"
 
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
+#include <variant>
 #include <vector>
 
 namespace mdem {
@@ -197,6 +200,41 @@ constexpr std::array<Word<OutputSpec::View>, 4> words(OutputSpec::View) {
 }
 
 struct Scenario {
+    // A scenario file, then `overrides` in order ("key.path=value" each, as `--set`: scalar
+    // keys only; probes come from the file). A relative packing.file is resolved against the
+    // file's directory (against the working directory when an override gives it) and kept
+    // absolute. Throws ScenarioError naming the file or the pair, the key and the problem.
+    static Scenario load(const std::string &path, const std::vector<std::string> &overrides = {});
+    // The same from TOML text; `source_name` stands for the file in messages, gives the name
+    // (its stem), and its directory is the base of a relative packing.file.
+    static Scenario from_toml(const std::string &text,
+                              const std::string &source_name = "scenario.toml",
+                              const std::vector<std::string> &overrides = {});
+
+    // One key, as `--set key=value` sets it: the same checks (the key's own and those across
+    // keys) and the same messages. On a ScenarioError the scenario is left as it was.
+    void set(std::string_view key, std::string_view value_text);
+    void set(std::string_view key, const char *value_text) {
+        set(key, std::string_view(value_text));
+    }
+    void set(std::string_view key, const std::string &value_text) {
+        set(key, std::string_view(value_text));
+    }
+    void set(std::string_view key, double v);
+    void set(std::string_view key, std::int64_t v);
+    void set(std::string_view key, int v) { set(key, std::int64_t{v}); }
+    void set(std::string_view key, bool v);
+
+    // A key's value as the TOML file holds it: a word or a list of words is a string
+    // ("hex", "speed,cracks"). Throws ScenarioError for a key that is not one.
+    using Value = std::variant<bool, std::int64_t, double, std::string>;
+    Value get(std::string_view key) const;
+    // Every scalar key ("run.dt", ...), in the order of docs/scenario.md.
+    static std::vector<std::string> keys();
+    // The resolved scenario as TOML: every table and key, defaults filled, then the probes;
+    // numbers written so that they read back exactly (from_toml of it compares equal).
+    std::string toml() const;
+
     std::string path; // the file it was read from ("" when built in code)
     std::string name; // file stem
     RunSpec run;
