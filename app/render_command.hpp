@@ -5,8 +5,8 @@
 // file parses, checks, picks the frames and names the files.
 #pragma once
 
-#include "render/renderer.hpp"
 #include "mdem/scenario.hpp"
+#include "render/renderer.hpp"
 
 #include <string>
 

@@ -40,8 +40,8 @@
 // 2.1 r_max (the deposition grid of the builder), left to right within a band.
 #pragma once
 
-#include "mdem/assembly.hpp"
 #include "core/world.hpp"
+#include "mdem/assembly.hpp"
 #include "mdem/scenario.hpp"
 
 #include <cstddef>

@@ -9,9 +9,9 @@
 #include <filesystem>
 #include <string>
 
-#include "mdem/assembly.hpp"
 #include "core/particle_store.hpp"
 #include "io/atomic_file.hpp"
+#include "mdem/assembly.hpp"
 
 namespace mdem {
 
