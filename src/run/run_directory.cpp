@@ -312,8 +312,7 @@ void RunDirectory::interrupted(const Simulation &sim) {
         write_piece(dir_ / "blowup.vtp", particles_piece(world_of(sim).particles, sim.time()));
 }
 
-void RunDirectory::write_summary(const Simulation &sim) const {
-    const Summary f = sim.summary();
+std::string summary_json(const Summary &f) {
     nlohmann::ordered_json j;
     j["particles"] = f.particles;
     j["steps"] = f.steps;
@@ -349,7 +348,11 @@ void RunDirectory::write_summary(const Simulation &sim) const {
             {"bonds_end", stage.bonds_end}, {"displaced_fraction", stage.displaced_fraction}};
     j["version"] = mdem::version;
     j["git_hash"] = mdem::git_hash;
-    write_file_atomic(dir_ / "summary.json", j.dump(2) + "\n");
+    return j.dump(2) + "\n";
+}
+
+void RunDirectory::write_summary(const Simulation &sim) const {
+    write_file_atomic(dir_ / "summary.json", summary_json(sim.summary()));
 }
 
 std::string RunDirectory::save_state() const {

@@ -31,6 +31,8 @@ std::string resolved_scenario_text(const Scenario &s);
 // Refuses a scenario whose estimated memory (against MemAvailable) or output (against the
 // free space under `dir`) does not fit this machine. Throws ScenarioError.
 void check_resources(const Scenario &s, const std::filesystem::path &dir);
+// summary.json's text: the figures, the version and the commit (docs/outputs.md).
+std::string summary_json(const Summary &figures);
 // The box of a scenario as the pictures draw it: walls, floor, removal times.
 RenderScene scene_from(const Scenario &s, const std::string &name);
 
