@@ -97,6 +97,98 @@ void put_payload(ByteWriter &w, const WorldStateView &s, const std::string &extr
     w.put_string(extra);
 }
 
+// The header of the checkpoint `in` (named `name`): its magic, its format, and a payload
+// length that fits the file. Returns the payload's length.
+std::uint64_t read_head(std::istream &in, const std::string &name) {
+    in.seekg(0, std::ios::end);
+    const std::streamoff end = in.tellg();
+    in.seekg(0);
+    const auto file_size = end > 0 ? static_cast<std::uint64_t>(end) : 0;
+    char head[head_size] = {};
+    if (file_size < head_size + 8 || !in.read(head, head_size) ||
+        std::memcmp(head, magic, sizeof magic) != 0)
+        throw CheckpointError(name + ": not an mdem checkpoint (no MDEMCKPT header)");
+    ByteReader hr(std::string_view(head + sizeof magic, 12), name);
+    const auto format = hr.get<std::uint32_t>();
+    const auto size = hr.get<std::uint64_t>();
+    if (format != checkpoint_format)
+        throw CheckpointError(name + ": checkpoint format " + std::to_string(format) +
+                              ", this mdem reads format " + std::to_string(checkpoint_format));
+    if (size != file_size - head_size - 8)
+        throw CheckpointError(name + ": corrupted checkpoint: its length does not match "
+                                     "(truncated?)");
+    return size;
+}
+
+// Checks the payload of `size` bytes that follows the header against the checksum after it,
+// a buffer at a time, so that nothing is decoded from a damaged file.
+void check_checksum(std::istream &in, std::uint64_t size, const std::string &name) {
+    Fnv1a hash;
+    std::vector<char> buf(std::size_t{1} << 20);
+    ByteReader pr(in, size + 8, name);
+    for (std::uint64_t left = size; left > 0;) {
+        const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(left, buf.size()));
+        pr.get_bytes(buf.data(), n);
+        hash.add(std::string_view(buf.data(), n));
+        left -= n;
+    }
+    if (pr.get<std::uint64_t>() != hash.value())
+        throw CheckpointError(name + ": corrupted checkpoint: checksum mismatch");
+}
+
+// The world's part of the payload, as put_payload wrote it.
+WorldState get_world(ByteReader &r) {
+    WorldState s;
+    s.particles = get_particles(r);
+    s.pairs = r.get_vector<PairContact>();
+    s.x_ref = r.get_vector<double>();
+    s.z_ref = r.get_vector<double>();
+    for (auto &h : s.wall_s)
+        h = r.get_vector<double>();
+    for (auto &on : s.wall_on)
+        on = r.get<std::uint8_t>() != 0;
+    s.time = r.get<double>();
+    s.steps = r.get<std::uint64_t>();
+    s.lost = static_cast<std::size_t>(r.get<std::uint64_t>());
+    s.bonds_formed = r.get<std::uint8_t>() != 0;
+    s.bonds = r.get_vector<Bond>();
+    s.bond_theta_ref = r.get_vector<double>();
+    s.bonds_formed_count = static_cast<std::size_t>(r.get<std::uint64_t>());
+    for (std::size_t &n : s.breaks)
+        n = static_cast<std::size_t>(r.get<std::uint64_t>());
+    s.bonds_breakable = r.get<std::uint8_t>() != 0;
+    return s;
+}
+
+// Refuses (through `r`) a state that a world does not keep: contacts and bonds naming disks
+// that do not exist or not in order, per-disk arrays of another length than the disks'.
+void check_world(const WorldState &s, const ByteReader &r) {
+    const std::size_t n = s.particles.size();
+    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+        const auto &pc = s.pairs[k];
+        if (pc.i >= n || pc.j >= n)
+            r.fail("a contact names a disk that does not exist");
+        if (pc.i >= pc.j)
+            r.fail("a contact's first disk is not below its second");
+        if (k > 0 &&
+            (s.pairs[k - 1].i > pc.i || (s.pairs[k - 1].i == pc.i && s.pairs[k - 1].j >= pc.j)))
+            r.fail("the contacts are not in order of their disks");
+    }
+    for (const auto &b : s.bonds) {
+        if (b.i >= n || b.j >= n)
+            r.fail("a bond names a disk that does not exist");
+        if (b.i >= b.j)
+            r.fail("a bond's first disk is not below its second");
+    }
+    if (!s.bond_theta_ref.empty() && s.bond_theta_ref.size() != n)
+        r.fail("bond reference rotations of the wrong length");
+    if (s.x_ref.size() != n || s.z_ref.size() != n)
+        r.fail("neighbour references of the wrong length");
+    for (const auto &h : s.wall_s)
+        if (h.size() != n)
+            r.fail("wall histories of the wrong length");
+}
+
 } // namespace
 
 void save_checkpoint(const std::filesystem::path &path, const WorldStateView &s,
@@ -125,37 +217,8 @@ Checkpoint load_checkpoint(const std::filesystem::path &path, const std::string 
     std::ifstream in(path, std::ios::binary);
     if (!in)
         throw CheckpointError(name + ": cannot read the checkpoint");
-    in.seekg(0, std::ios::end);
-    const std::streamoff end = in.tellg();
-    in.seekg(0);
-    const auto file_size = end > 0 ? static_cast<std::uint64_t>(end) : 0;
-    char head[head_size] = {};
-    if (file_size < head_size + 8 || !in.read(head, head_size) ||
-        std::memcmp(head, magic, sizeof magic) != 0)
-        throw CheckpointError(name + ": not an mdem checkpoint (no MDEMCKPT header)");
-    ByteReader hr(std::string_view(head + sizeof magic, 12), name);
-    const auto format = hr.get<std::uint32_t>();
-    const auto size = hr.get<std::uint64_t>();
-    if (format != checkpoint_format)
-        throw CheckpointError(name + ": checkpoint format " + std::to_string(format) +
-                              ", this mdem reads format " + std::to_string(checkpoint_format));
-    if (size != file_size - head_size - 8)
-        throw CheckpointError(name + ": corrupted checkpoint: its length does not match "
-                                     "(truncated?)");
-    // The checksum first, a buffer at a time, so that nothing is decoded from a damaged file.
-    {
-        Fnv1a hash;
-        std::vector<char> buf(std::size_t{1} << 20);
-        ByteReader pr(in, size + 8, name);
-        for (std::uint64_t left = size; left > 0;) {
-            const auto n = static_cast<std::size_t>(std::min<std::uint64_t>(left, buf.size()));
-            pr.get_bytes(buf.data(), n);
-            hash.add(std::string_view(buf.data(), n));
-            left -= n;
-        }
-        if (pr.get<std::uint64_t>() != hash.value())
-            throw CheckpointError(name + ": corrupted checkpoint: checksum mismatch");
-    }
+    const std::uint64_t size = read_head(in, name);
+    check_checksum(in, size, name);
     in.seekg(static_cast<std::streamoff>(head_size));
 
     ByteReader r(in, size, name);
@@ -164,52 +227,11 @@ Checkpoint load_checkpoint(const std::filesystem::path &path, const std::string 
     if (c.version != version)
         throw CheckpointError(name + ": written by mdem " + c.version + ", this is mdem " +
                               version + "; resume it with the version that wrote it");
-    WorldState &s = c.world;
-    s.particles = get_particles(r);
-    s.pairs = r.get_vector<PairContact>();
-    s.x_ref = r.get_vector<double>();
-    s.z_ref = r.get_vector<double>();
-    for (auto &h : s.wall_s)
-        h = r.get_vector<double>();
-    for (auto &on : s.wall_on)
-        on = r.get<std::uint8_t>() != 0;
-    s.time = r.get<double>();
-    s.steps = r.get<std::uint64_t>();
-    s.lost = static_cast<std::size_t>(r.get<std::uint64_t>());
-    s.bonds_formed = r.get<std::uint8_t>() != 0;
-    s.bonds = r.get_vector<Bond>();
-    s.bond_theta_ref = r.get_vector<double>();
-    s.bonds_formed_count = static_cast<std::size_t>(r.get<std::uint64_t>());
-    for (std::size_t &n : s.breaks)
-        n = static_cast<std::size_t>(r.get<std::uint64_t>());
-    s.bonds_breakable = r.get<std::uint8_t>() != 0;
+    c.world = get_world(r);
     c.extra = r.get_string();
     if (!r.at_end())
         r.fail("data after the end");
-    const std::size_t n = s.particles.size();
-    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
-        const auto &pc = s.pairs[k];
-        if (pc.i >= n || pc.j >= n)
-            r.fail("a contact names a disk that does not exist");
-        if (pc.i >= pc.j)
-            r.fail("a contact's first disk is not below its second");
-        if (k > 0 &&
-            (s.pairs[k - 1].i > pc.i || (s.pairs[k - 1].i == pc.i && s.pairs[k - 1].j >= pc.j)))
-            r.fail("the contacts are not in order of their disks");
-    }
-    for (const auto &b : s.bonds) {
-        if (b.i >= n || b.j >= n)
-            r.fail("a bond names a disk that does not exist");
-        if (b.i >= b.j)
-            r.fail("a bond's first disk is not below its second");
-    }
-    if (!s.bond_theta_ref.empty() && s.bond_theta_ref.size() != n)
-        r.fail("bond reference rotations of the wrong length");
-    if (s.x_ref.size() != n || s.z_ref.size() != n)
-        r.fail("neighbour references of the wrong length");
-    for (const auto &h : s.wall_s)
-        if (h.size() != n)
-            r.fail("wall histories of the wrong length");
+    check_world(c.world, r);
     return c;
 }
 
