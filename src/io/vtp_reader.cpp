@@ -361,6 +361,103 @@ const VtpArray *find(const std::vector<VtpArray> &arrays, std::string_view name)
     return nullptr;
 }
 
+// The VTKFile element: a PolyData file in little-endian order, uncompressed. Returns the
+// size of its binary blocks' headers.
+Header read_file_element(const Tag &tag, const std::string &source) {
+    Header header;
+    const std::string *type = tag.attribute("type");
+    if (type == nullptr || *type != "PolyData")
+        fail(source,
+             "not a VTK PolyData file (VTKFile type is '" + (type ? *type : std::string()) + "')");
+    if (const std::string *bo = tag.attribute("byte_order"); bo && *bo != "LittleEndian")
+        fail(source, "byte_order " + *bo + " is not supported (LittleEndian only)");
+    if (const std::string *ht = tag.attribute("header_type")) {
+        if (*ht == "UInt64")
+            header.bytes = 8;
+        else if (*ht == "UInt32")
+            header.bytes = 4;
+        else
+            fail(source, "header_type " + *ht + " is not supported");
+    } else {
+        header.bytes = 4; // VTK's default for files without the attribute
+    }
+    if (tag.attribute("compressor") != nullptr)
+        fail(source, "compressed data is not supported");
+    return header;
+}
+
+// What a Piece declares it holds.
+struct PieceCounts {
+    std::size_t points = 0, verts = 0, lines = 0;
+};
+
+PieceCounts read_piece_element(const Tag &tag, const std::string &source) {
+    PieceCounts n;
+    n.points = count_attribute(tag, "NumberOfPoints", source);
+    n.verts = count_attribute(tag, "NumberOfVerts", source);
+    n.lines = count_attribute(tag, "NumberOfLines", source);
+    if (count_attribute(tag, "NumberOfStrips", source) != 0 ||
+        count_attribute(tag, "NumberOfPolys", source) != 0)
+        fail(source, "strips and polygons are not supported");
+    return n;
+}
+
+// An array of the cells of `parent` (Verts or Lines): their connectivity or their offsets.
+void store_cell_array(VtpCells &c, const VtpArray &a, const std::string &parent,
+                      const std::string &source) {
+    std::vector<std::int64_t> values;
+    try {
+        values = a.as_int64();
+    } catch (const std::invalid_argument &e) {
+        fail(source, parent + ": " + e.what());
+    }
+    if (a.name == "connectivity")
+        c.connectivity = std::move(values);
+    else if (a.name == "offsets")
+        c.offsets = std::move(values);
+    else
+        fail(source, parent + ": unexpected array '" + a.name + "'");
+}
+
+// A DataArray, where the element `parent` it stands in puts it.
+void store_data_array(VtpData &d, VtpArray a, const std::string &parent,
+                      const std::string &source) {
+    if (parent == "FieldData") {
+        d.field_arrays.push_back(std::move(a));
+    } else if (parent == "PointData") {
+        d.point_arrays.push_back(std::move(a));
+    } else if (parent == "CellData") {
+        d.cell_arrays.push_back(std::move(a));
+    } else if (parent == "Points") {
+        if (a.components != 3)
+            fail(source, "Points must have 3 components");
+        d.points = a.as_double();
+    } else if (parent == "Verts" || parent == "Lines") {
+        store_cell_array(parent == "Verts" ? d.verts : d.lines, a, parent, source);
+    } else {
+        fail(source, "DataArray '" + a.name + "' inside <" + parent + ">");
+    }
+}
+
+// The data holds what the Piece declares: its points, its cells, a tuple of each point
+// array a point and of each cell array a cell.
+void check_piece(const VtpData &d, const PieceCounts &n, const std::string &source) {
+    if (d.point_count() != n.points || d.points.size() % 3 != 0)
+        fail(source, "the Piece declares " + std::to_string(n.points) + " points, the file has " +
+                         std::to_string(d.point_count()));
+    check_cells(d.verts, "Verts", n.verts, n.points, source);
+    check_cells(d.lines, "Lines", n.lines, n.points, source);
+    for (const VtpArray &a : d.point_arrays)
+        if (a.tuples() != n.points)
+            fail(source, "point array '" + a.name + "' has " + std::to_string(a.tuples()) +
+                             " tuples for " + std::to_string(n.points) + " points");
+    const std::size_t n_cells = n.verts + n.lines;
+    for (const VtpArray &a : d.cell_arrays)
+        if (a.tuples() != n_cells)
+            fail(source, "cell array '" + a.name + "' has " + std::to_string(a.tuples()) +
+                             " tuples for " + std::to_string(n_cells) + " cells");
+}
+
 } // namespace
 
 std::vector<double> VtpArray::as_double() const {
@@ -454,7 +551,7 @@ VtpData parse_vtp(std::string_view text, const std::string &source) {
     Header header;
     bool seen_file = false;
     int pieces = 0;
-    std::size_t n_points = 0, n_verts = 0, n_lines = 0;
+    PieceCounts declared;
     while (scan.next(tag)) {
         if (tag.closing) {
             if (stack.empty() || stack.back() != tag.name)
@@ -465,64 +562,15 @@ VtpData parse_vtp(std::string_view text, const std::string &source) {
         const std::string parent = stack.empty() ? "" : stack.back();
         if (tag.name == "VTKFile") {
             seen_file = true;
-            const std::string *type = tag.attribute("type");
-            if (type == nullptr || *type != "PolyData")
-                fail(source, "not a VTK PolyData file (VTKFile type is '" +
-                                 (type ? *type : std::string()) + "')");
-            if (const std::string *bo = tag.attribute("byte_order"); bo && *bo != "LittleEndian")
-                fail(source, "byte_order " + *bo + " is not supported (LittleEndian only)");
-            if (const std::string *ht = tag.attribute("header_type")) {
-                if (*ht == "UInt64")
-                    header.bytes = 8;
-                else if (*ht == "UInt32")
-                    header.bytes = 4;
-                else
-                    fail(source, "header_type " + *ht + " is not supported");
-            } else {
-                header.bytes = 4; // VTK's default for files without the attribute
-            }
-            if (tag.attribute("compressor") != nullptr)
-                fail(source, "compressed data is not supported");
+            header = read_file_element(tag, source);
         } else if (tag.name == "Piece") {
             if (++pieces > 1)
                 fail(source, "more than one Piece is not supported");
-            n_points = count_attribute(tag, "NumberOfPoints", source);
-            n_verts = count_attribute(tag, "NumberOfVerts", source);
-            n_lines = count_attribute(tag, "NumberOfLines", source);
-            if (count_attribute(tag, "NumberOfStrips", source) != 0 ||
-                count_attribute(tag, "NumberOfPolys", source) != 0)
-                fail(source, "strips and polygons are not supported");
+            declared = read_piece_element(tag, source);
         } else if (tag.name == "AppendedData") {
             fail(source, "appended data is not supported");
         } else if (tag.name == "DataArray") {
-            VtpArray a = read_data_array(tag, header, source);
-            if (parent == "FieldData") {
-                d.field_arrays.push_back(std::move(a));
-            } else if (parent == "PointData") {
-                d.point_arrays.push_back(std::move(a));
-            } else if (parent == "CellData") {
-                d.cell_arrays.push_back(std::move(a));
-            } else if (parent == "Points") {
-                if (a.components != 3)
-                    fail(source, "Points must have 3 components");
-                d.points = a.as_double();
-            } else if (parent == "Verts" || parent == "Lines") {
-                VtpCells &c = parent == "Verts" ? d.verts : d.lines;
-                std::vector<std::int64_t> values;
-                try {
-                    values = a.as_int64();
-                } catch (const std::invalid_argument &e) {
-                    fail(source, parent + ": " + e.what());
-                }
-                if (a.name == "connectivity")
-                    c.connectivity = std::move(values);
-                else if (a.name == "offsets")
-                    c.offsets = std::move(values);
-                else
-                    fail(source, parent + ": unexpected array '" + a.name + "'");
-            } else {
-                fail(source, "DataArray '" + a.name + "' inside <" + parent + ">");
-            }
+            store_data_array(d, read_data_array(tag, header, source), parent, source);
         }
         if (!tag.self_closing)
             stack.push_back(tag.name);
@@ -533,20 +581,7 @@ VtpData parse_vtp(std::string_view text, const std::string &source) {
         fail(source, "malformed XML: <" + stack.back() + "> is not closed (truncated file?)");
     if (pieces == 0)
         fail(source, "no Piece in the PolyData");
-    if (d.point_count() != n_points || d.points.size() % 3 != 0)
-        fail(source, "the Piece declares " + std::to_string(n_points) + " points, the file has " +
-                         std::to_string(d.point_count()));
-    check_cells(d.verts, "Verts", n_verts, n_points, source);
-    check_cells(d.lines, "Lines", n_lines, n_points, source);
-    for (const VtpArray &a : d.point_arrays)
-        if (a.tuples() != n_points)
-            fail(source, "point array '" + a.name + "' has " + std::to_string(a.tuples()) +
-                             " tuples for " + std::to_string(n_points) + " points");
-    const std::size_t n_cells = n_verts + n_lines;
-    for (const VtpArray &a : d.cell_arrays)
-        if (a.tuples() != n_cells)
-            fail(source, "cell array '" + a.name + "' has " + std::to_string(a.tuples()) +
-                             " tuples for " + std::to_string(n_cells) + " cells");
+    check_piece(d, declared, source);
     return d;
 }
 
