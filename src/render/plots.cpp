@@ -64,69 +64,100 @@ std::string value_label(double v, double step) {
     return render_detail::tick_label(v, step);
 }
 
-} // namespace
+// Where a plot's axes stand on the canvas and what they show: the unit of lengths (a
+// thousandth of the width), the font sizes, the data ranges and their tick steps, the axes'
+// box, and the mapping of data to pixels.
+struct Frame {
+    double u;
+    double f_title, f_label, f_tick;
+    Range xr, yr;
+    double xs, ys;
+    double left, right, top, bottom;
+    double ypad; // air above and below the data, px
 
-std::string line_plot_png(const LinePlot &p) {
-    if (p.width < 200 || p.height < 150 || p.width > 16000 || p.height > 16000)
-        throw RenderError("plot size " + std::to_string(p.width) + " x " +
-                          std::to_string(p.height) + " px is out of range");
-    Canvas c(p.width, p.height);
-    cairo_t *cr = c.cr();
-    const double u = p.width / 1000.0;
-    const double f_title = 22 * u, f_label = 17 * u, f_tick = 15 * u;
-    const Range xr = x_range(p), yr = y_range(p);
-    const double xs = nice_step(xr.hi - xr.lo, 8), ys = nice_step(yr.hi - yr.lo, 6);
-
-    double tick_w = 0.0;
-    for (double v = yr.lo; v <= yr.hi + 1e-9 * ys; v += ys)
-        tick_w = std::max(tick_w, c.text_width(value_label(v, ys), f_tick));
-    const double left = 30 * u + f_label + tick_w + 14 * u;
-    const double right = p.width - 30 * u;
-    const double top = 62 * u;
-    const double bottom = p.height - 62 * u;
-    auto X = [&](double v) { return left + (v - xr.lo) / (xr.hi - xr.lo) * (right - left); };
-    // 3 % of air above and below the data, so that a line on zero or on the top tick shows
-    const double ypad = 0.03 * (bottom - top);
-    auto Y = [&](double v) {
+    double X(double v) const { return left + (v - xr.lo) / (xr.hi - xr.lo) * (right - left); }
+    double Y(double v) const {
         return bottom - ypad - (v - yr.lo) / (yr.hi - yr.lo) * (bottom - top - 2 * ypad);
-    };
-
-    c.colour(ink);
-    c.text(left, 36 * u, p.title, f_title, HAlign::left, VAlign::baseline, true);
-
-    // grid and ticks
-    c.line_width(std::max(1.0, u));
-    for (double v = std::ceil(xr.lo / xs) * xs; v <= xr.hi + 1e-9 * xs; v += xs) {
-        c.colour(grid);
-        c.line(X(v), top, X(v), bottom);
-        c.colour(axis);
-        c.line(X(v), bottom, X(v), bottom + 6 * u);
-        c.colour(ink);
-        c.text(X(v), bottom + 9 * u, value_label(v, xs), f_tick, HAlign::centre, VAlign::top);
     }
-    for (double v = yr.lo; v <= yr.hi + 1e-9 * ys; v += ys) {
+};
+
+// The frame of `p`: the axes leave room on the left for the widest tick label of y.
+Frame plot_frame(const LinePlot &p, const Canvas &c) {
+    Frame f;
+    f.u = p.width / 1000.0;
+    f.f_title = 22 * f.u;
+    f.f_label = 17 * f.u;
+    f.f_tick = 15 * f.u;
+    f.xr = x_range(p);
+    f.yr = y_range(p);
+    f.xs = nice_step(f.xr.hi - f.xr.lo, 8);
+    f.ys = nice_step(f.yr.hi - f.yr.lo, 6);
+    double tick_w = 0.0;
+    for (double v = f.yr.lo; v <= f.yr.hi + 1e-9 * f.ys; v += f.ys)
+        tick_w = std::max(tick_w, c.text_width(value_label(v, f.ys), f.f_tick));
+    f.left = 30 * f.u + f.f_label + tick_w + 14 * f.u;
+    f.right = p.width - 30 * f.u;
+    f.top = 62 * f.u;
+    f.bottom = p.height - 62 * f.u;
+    // 3 % of air above and below the data, so that a line on zero or on the top tick shows
+    f.ypad = 0.03 * (f.bottom - f.top);
+    return f;
+}
+
+// The title, the grid with its ticks and their labels, the axes' box and the axis labels.
+void draw_axes(const Canvas &c, const LinePlot &p, const Frame &f) {
+    cairo_t *cr = c.cr();
+    const double u = f.u;
+    c.colour(ink);
+    c.text(f.left, 36 * u, p.title, f.f_title, HAlign::left, VAlign::baseline, true);
+
+    c.line_width(std::max(1.0, u));
+    for (double v = std::ceil(f.xr.lo / f.xs) * f.xs; v <= f.xr.hi + 1e-9 * f.xs; v += f.xs) {
         c.colour(grid);
-        c.line(left, Y(v), right, Y(v));
+        c.line(f.X(v), f.top, f.X(v), f.bottom);
         c.colour(axis);
-        c.line(left - 6 * u, Y(v), left, Y(v));
+        c.line(f.X(v), f.bottom, f.X(v), f.bottom + 6 * u);
         c.colour(ink);
-        c.text(left - 9 * u, Y(v), value_label(v, ys), f_tick, HAlign::right, VAlign::middle);
+        c.text(f.X(v), f.bottom + 9 * u, value_label(v, f.xs), f.f_tick, HAlign::centre,
+               VAlign::top);
+    }
+    for (double v = f.yr.lo; v <= f.yr.hi + 1e-9 * f.ys; v += f.ys) {
+        c.colour(grid);
+        c.line(f.left, f.Y(v), f.right, f.Y(v));
+        c.colour(axis);
+        c.line(f.left - 6 * u, f.Y(v), f.left, f.Y(v));
+        c.colour(ink);
+        c.text(f.left - 9 * u, f.Y(v), value_label(v, f.ys), f.f_tick, HAlign::right,
+               VAlign::middle);
     }
     c.colour(axis);
-    cairo_rectangle(cr, left, top, right - left, bottom - top);
+    cairo_rectangle(cr, f.left, f.top, f.right - f.left, f.bottom - f.top);
     cairo_stroke(cr);
     c.colour(ink);
-    c.text(0.5 * (left + right), p.height - 14 * u, p.x_label, f_label, HAlign::centre,
+    c.text(0.5 * (f.left + f.right), p.height - 14 * u, p.x_label, f.f_label, HAlign::centre,
            VAlign::baseline);
     cairo_save(cr);
-    cairo_translate(cr, 14 * u + 0.8 * f_label, 0.5 * (top + bottom));
+    cairo_translate(cr, 14 * u + 0.8 * f.f_label, 0.5 * (f.top + f.bottom));
     cairo_rotate(cr, -0.5 * std::numbers::pi);
-    c.text(0.0, 0.0, p.y_label, f_label, HAlign::centre, VAlign::baseline);
+    c.text(0.0, 0.0, p.y_label, f.f_label, HAlign::centre, VAlign::baseline);
     cairo_restore(cr);
+}
 
-    // the series
+// The colour, width and dashes of a series' line.
+void series_pen(const Canvas &c, const PlotSeries &s, double u) {
+    c.colour(s.colour);
+    c.line_width(std::max(1.0, s.line_width * u));
+    if (s.dashed) {
+        const double dash[] = {10 * u, 6 * u};
+        cairo_set_dash(c.cr(), dash, 2, 0.0);
+    }
+}
+
+// The series' lines, clipped to the axes' box; a point that is not finite lifts the pen.
+void draw_series(const Canvas &c, const LinePlot &p, const Frame &f) {
+    cairo_t *cr = c.cr();
     cairo_save(cr);
-    cairo_rectangle(cr, left, top, right - left, bottom - top);
+    cairo_rectangle(cr, f.left, f.top, f.right - f.left, f.bottom - f.top);
     cairo_clip(cr);
     cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
     for (const PlotSeries &s : p.series) {
@@ -137,52 +168,74 @@ std::string line_plot_png(const LinePlot &p) {
                 continue;
             }
             if (pen)
-                cairo_line_to(cr, X(s.x[k]), Y(s.y[k]));
+                cairo_line_to(cr, f.X(s.x[k]), f.Y(s.y[k]));
             else
-                cairo_move_to(cr, X(s.x[k]), Y(s.y[k]));
+                cairo_move_to(cr, f.X(s.x[k]), f.Y(s.y[k]));
             pen = true;
         }
-        c.colour(s.colour);
-        c.line_width(std::max(1.0, s.line_width * u));
-        if (s.dashed) {
-            const double dash[] = {10 * u, 6 * u};
-            cairo_set_dash(cr, dash, 2, 0.0);
-        }
+        series_pen(c, s, f.u);
         cairo_stroke(cr);
         cairo_set_dash(cr, nullptr, 0, 0.0);
     }
     cairo_restore(cr);
+}
 
-    // legend, top right inside the axes
+// The legend's box and the sizes of its rows.
+struct Legend {
+    double x, y, w, h;
+    double row, sym, pad;
+};
+
+// How many data points of `p` fall within the box (x, y, w, h) or 5 units around it.
+std::size_t points_covered(const LinePlot &p, const Frame &f, double x, double y, double w,
+                           double h) {
+    const double u = f.u;
+    std::size_t covered = 0;
+    for (const PlotSeries &s : p.series)
+        for (std::size_t k = 0; k < std::min(s.x.size(), s.y.size()); ++k) {
+            const double qx = f.X(s.x[k]), qy = f.Y(s.y[k]);
+            if (qx >= x - 5 * u && qx <= x + w + 5 * u && qy >= y - 5 * u && qy <= y + h + 5 * u)
+                ++covered;
+        }
+    return covered;
+}
+
+// The legend's size, in the corner of the axes where it covers the fewest data points (top
+// right when they tie).
+Legend place_legend(const Canvas &c, const LinePlot &p, const Frame &f) {
+    const double u = f.u;
     double lw = 0.0;
     for (const PlotSeries &s : p.series)
-        lw = std::max(lw, c.text_width(s.label, f_label));
-    const double row = 1.5 * f_label, sym = 34 * u, pad = 10 * u;
-    const double bw = pad + sym + 8 * u + lw + pad;
-    const double bh = pad + row * static_cast<double>(p.series.size()) + pad - 0.4 * f_label;
-    // the corner where the legend covers the fewest data points
-    double bx = right - bw - 10 * u, by = top + 10 * u;
+        lw = std::max(lw, c.text_width(s.label, f.f_label));
+    Legend g;
+    g.row = 1.5 * f.f_label;
+    g.sym = 34 * u;
+    g.pad = 10 * u;
+    g.w = g.pad + g.sym + 8 * u + lw + g.pad;
+    g.h = g.pad + g.row * static_cast<double>(p.series.size()) + g.pad - 0.4 * f.f_label;
+    g.x = f.right - g.w - 10 * u;
+    g.y = f.top + 10 * u;
     std::size_t least = std::numeric_limits<std::size_t>::max();
-    for (const auto &[cx, cy] :
-         {std::pair{right - bw - 10 * u, top + 10 * u}, std::pair{left + 10 * u, top + 10 * u},
-          std::pair{right - bw - 10 * u, bottom - bh - 10 * u},
-          std::pair{left + 10 * u, bottom - bh - 10 * u}}) {
-        std::size_t covered = 0;
-        for (const PlotSeries &s : p.series)
-            for (std::size_t k = 0; k < std::min(s.x.size(), s.y.size()); ++k) {
-                const double qx = X(s.x[k]), qy = Y(s.y[k]);
-                if (qx >= cx - 5 * u && qx <= cx + bw + 5 * u && qy >= cy - 5 * u &&
-                    qy <= cy + bh + 5 * u)
-                    ++covered;
-            }
+    for (const auto &[cx, cy] : {std::pair{f.right - g.w - 10 * u, f.top + 10 * u},
+                                 std::pair{f.left + 10 * u, f.top + 10 * u},
+                                 std::pair{f.right - g.w - 10 * u, f.bottom - g.h - 10 * u},
+                                 std::pair{f.left + 10 * u, f.bottom - g.h - 10 * u}}) {
+        const std::size_t covered = points_covered(p, f, cx, cy, g.w, g.h);
         if (covered < least) {
             least = covered;
-            bx = cx;
-            by = cy;
+            g.x = cx;
+            g.y = cy;
         }
     }
+    return g;
+}
+
+// The legend: a box (when there are series) with a row a series, its line and its label.
+void draw_legend(const Canvas &c, const LinePlot &p, const Frame &f, const Legend &g) {
+    cairo_t *cr = c.cr();
+    const double u = f.u;
     if (!p.series.empty()) {
-        cairo_rectangle(cr, bx, by, bw, bh);
+        cairo_rectangle(cr, g.x, g.y, g.w, g.h);
         c.colour({1, 1, 1}, 0.9);
         cairo_fill_preserve(cr);
         c.colour(axis);
@@ -191,18 +244,26 @@ std::string line_plot_png(const LinePlot &p) {
     }
     for (std::size_t k = 0; k < p.series.size(); ++k) {
         const PlotSeries &s = p.series[k];
-        const double y = by + pad + 0.5 * f_label + row * static_cast<double>(k);
-        c.colour(s.colour);
-        c.line_width(std::max(1.0, s.line_width * u));
-        if (s.dashed) {
-            const double dash[] = {10 * u, 6 * u};
-            cairo_set_dash(cr, dash, 2, 0.0);
-        }
-        c.line(bx + pad, y, bx + pad + sym, y);
+        const double y = g.y + g.pad + 0.5 * f.f_label + g.row * static_cast<double>(k);
+        series_pen(c, s, u);
+        c.line(g.x + g.pad, y, g.x + g.pad + g.sym, y);
         cairo_set_dash(cr, nullptr, 0, 0.0);
         c.colour(ink);
-        c.text(bx + pad + sym + 8 * u, y, s.label, f_label, HAlign::left, VAlign::middle);
+        c.text(g.x + g.pad + g.sym + 8 * u, y, s.label, f.f_label, HAlign::left, VAlign::middle);
     }
+}
+
+} // namespace
+
+std::string line_plot_png(const LinePlot &p) {
+    if (p.width < 200 || p.height < 150 || p.width > 16000 || p.height > 16000)
+        throw RenderError("plot size " + std::to_string(p.width) + " x " +
+                          std::to_string(p.height) + " px is out of range");
+    Canvas c(p.width, p.height);
+    const Frame f = plot_frame(p, c);
+    draw_axes(c, p, f);
+    draw_series(c, p, f);
+    draw_legend(c, p, f, place_legend(c, p, f));
     return c.png();
 }
 
