@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <numeric>
@@ -117,15 +118,14 @@ void settle(const Scenario &s, World &w, const BuildProgress &progress, const ch
     }
 }
 
-Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bool force,
-                            std::vector<std::string> *warnings) {
-    const PackingSpec &p = s.packing;
-    const RadiusSpec &rs = p.radius;
-    // No packing exists yet to measure: bound the step by the smallest disk held by six of
-    // its own size, the most a disk among equal ones can touch.
+// Refuses a run.dt above the stability limit of the deposition (unless `force`) and warns of
+// one within 20 % of it. No packing exists yet to measure: the step is bounded by the
+// smallest disk held by six of its own size, the most a disk among equal ones can touch.
+void check_deposition_dt(const Scenario &s, bool force, std::vector<std::string> *warnings) {
+    const RadiusSpec &rs = s.packing.radius;
     const double estimate = stable_dt_estimate(
         ContactLaw::make(s.contact.kn, s.contact.ks, s.contact.friction_deg, s.contact.restitution),
-        rs.min, p.density, 6);
+        rs.min, s.packing.density, 6);
     if (s.run.dt > estimate && !force)
         throw BuildError(where(s) + ": run.dt: " + fmt(s.run.dt) +
                          " s is above the stability limit of the gravity deposition, " +
@@ -135,16 +135,61 @@ Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bo
         warnings->push_back("run.dt " + fmt(s.run.dt) + " s is within 20 % of the stability " +
                             "limit of the gravity deposition, " + fmt(estimate) +
                             " s (a disk of packing.radius.min held by six of its size)");
-    // Without a fixed count, deposit more disks than the height needs (a packing fraction of
-    // 0.9 over the region), then trim everything whose centre is above the height.
+}
+
+// How many disks to deposit. Without a fixed count, more than the height needs (a packing
+// fraction of 0.9 over the region): what stands above the height is trimmed afterwards.
+std::size_t deposit_count(const PackingSpec &p) {
+    const RadiusSpec &rs = p.radius;
     const double mean_r2 = rs.mean * rs.mean + rs.std * rs.std;
-    const std::size_t n =
-        p.count > 0 ? static_cast<std::size_t>(p.count)
-                    : static_cast<std::size_t>(
-                          std::ceil(0.9 * p.width * p.height / (std::numbers::pi * mean_r2)));
-    const auto seed = static_cast<std::uint64_t>(p.seed);
-    const std::vector<double> radii = sample_radii(rs, n, seed);
+    return p.count > 0 ? static_cast<std::size_t>(p.count)
+                       : static_cast<std::size_t>(
+                             std::ceil(0.9 * p.width * p.height / (std::numbers::pi * mean_r2)));
+}
+
+// Disks of the given radii on a loose grid, one per cell of 2.1 r_max, with a random offset
+// inside it.
+void add_on_loose_grid(const Scenario &s, World &w, const std::vector<double> &radii,
+                       std::uint64_t seed) {
+    const PackingSpec &p = s.packing;
     Normal rng(seed ^ 0x9e3779b97f4a7c15ULL);
+    const double cell = 2.1 * p.radius.max;
+    const auto cols = static_cast<std::size_t>(std::floor(p.width / cell));
+    if (cols == 0)
+        throw BuildError(where(s) + ": packing.width: " + fmt(p.width) +
+                         " m is narrower than the largest disk (packing.radius.max " +
+                         fmt(p.radius.max) + " m)");
+    const double z0 = floor_level(s) + 0.5 * cell;
+    for (std::size_t k = 0; k < radii.size(); ++k) {
+        const double r = radii[k];
+        const double cx = (static_cast<double>(k % cols) + 0.5) * cell;
+        const double cz = z0 + static_cast<double>(k / cols) * cell;
+        const double play = 0.5 * cell - r;
+        const double x = cx + play * (2.0 * rng.uniform() - 1.0);
+        w.particles.add(x, cz, r, p.density);
+    }
+}
+
+// The disks that are not fixed (the rough floor's grains are), but those whose centre is
+// above `top`.
+Assembly free_disks(const ParticleStore &ps, double top) {
+    Assembly out;
+    for (std::size_t i = 0; i < ps.size(); ++i) {
+        if (ps.fixed[i])
+            continue;
+        if (ps.z[i] > top)
+            continue;
+        out.add(ps.x[i], ps.z[i], ps.r[i]);
+    }
+    return out;
+}
+
+Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bool force,
+                            std::vector<std::string> *warnings) {
+    const PackingSpec &p = s.packing;
+    check_deposition_dt(s, force, warnings);
+    const auto seed = static_cast<std::uint64_t>(p.seed);
+    const std::vector<double> radii = sample_radii(p.radius, deposit_count(p), seed);
 
     Scenario deposit = s;
     deposit.box.left = deposit.box.right = deposit.box.bottom = true;
@@ -155,34 +200,12 @@ Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bo
     World w(def);
     if (s.box.floor == BoxSpec::Floor::rough)
         add_rough_floor(s, w);
-    // Disks start on a loose grid, one per cell of 2.1 r_max, with a random offset inside it.
-    const double cell = 2.1 * rs.max;
-    const auto cols = static_cast<std::size_t>(std::floor(p.width / cell));
-    if (cols == 0)
-        throw BuildError(where(s) + ": packing.width: " + fmt(p.width) +
-                         " m is narrower than the largest disk (packing.radius.max " + fmt(rs.max) +
-                         " m)");
-    const double z0 = floor_level(s) + 0.5 * cell;
-    for (std::size_t k = 0; k < n; ++k) {
-        const double r = radii[k];
-        const double cx = (static_cast<double>(k % cols) + 0.5) * cell;
-        const double cz = z0 + static_cast<double>(k / cols) * cell;
-        const double play = 0.5 * cell - r;
-        const double x = cx + play * (2.0 * rng.uniform() - 1.0);
-        w.particles.add(x, cz, r, p.density);
-    }
+    add_on_loose_grid(s, w, radii, seed);
     w.initialise();
     settle(deposit, w, progress, "deposited packing");
 
-    Assembly out;
-    const auto &ps = w.particles;
-    for (std::size_t i = 0; i < ps.size(); ++i) {
-        if (ps.fixed[i])
-            continue;
-        if (p.count == 0 && ps.z[i] > p.height)
-            continue;
-        out.add(ps.x[i], ps.z[i], ps.r[i]);
-    }
+    const double all = std::numeric_limits<double>::infinity();
+    Assembly out = free_disks(w.particles, p.count == 0 ? p.height : all);
     if (p.count == 0) {
         // Trimmed: let the new top settle once more.
         World again(def);
@@ -192,10 +215,7 @@ Assembly gravity_deposition(const Scenario &s, const BuildProgress &progress, bo
             again.particles.add(out.x[i], out.z[i], out.r[i], p.density);
         again.initialise();
         settle(deposit, again, progress, "trimmed packing");
-        out = Assembly{};
-        for (std::size_t i = 0; i < again.particles.size(); ++i)
-            if (!again.particles.fixed[i])
-                out.add(again.particles.x[i], again.particles.z[i], again.particles.r[i]);
+        out = free_disks(again.particles, all);
     }
     return out;
 }
