@@ -7,7 +7,7 @@ find_package(Threads REQUIRED)
 # The packings shared by both: the deposited strip (made once, kept in this directory) tiled
 # to N disks.
 add_library(mdem_bench_packing STATIC packing.cpp)
-target_link_libraries(mdem_bench_packing PUBLIC mdem_scenario mdem_io mdem_core
+target_link_libraries(mdem_bench_packing PUBLIC mdem_run mdem_scenario mdem_io mdem_core
                       PRIVATE mdem_warnings)
 target_include_directories(mdem_bench_packing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(mdem_bench_packing PRIVATE MDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -55,6 +55,7 @@
 #include "io/assembly_csv.hpp"
 #include "io/atomic_file.hpp"
 #include "mdem/version.hpp"
+#include "run/simulation_impl.hpp"
 #include "scenario/builder.hpp"
 
 #include <CLI/CLI.hpp>
@@ -211,17 +212,16 @@ int prepare(const TiledPacking &p, const fs::path &out) {
 int time_steps(const TiledPacking &p, const std::string &kind_s, std::uint64_t steps, bool profile,
                std::uint64_t after) {
     const StepKind kind = kind_s == "bonded" ? StepKind::bonded : StepKind::unbonded;
-    World w = make_world(kind, p);
-    for (std::uint64_t k = 0; k < after; ++k)
-        w.step();
+    Simulation sim = make_simulation(kind, p);
+    World &w = world_of(sim);
+    sim.step(after);
     w.profiling = profile;
     const std::size_t n = mobile(w);
     const auto rebuilds0 = w.neighbours().rebuilds();
     const auto stolen0 = w.stolen_chunks();
     const std::clock_t c0 = std::clock();
     const auto t0 = std::chrono::steady_clock::now();
-    for (std::uint64_t k = 0; k < steps; ++k)
-        w.step();
+    sim.step(steps);
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
     std::size_t touching = 0;

@@ -167,6 +167,13 @@ TiledPacking file_packing(const std::filesystem::path &csv, double width) {
     return out;
 }
 
+Simulation make_simulation(StepKind kind, const TiledPacking &p) {
+    Scenario s = bench_scenario(kind, p.width);
+    s.output.vtk = false;
+    s.output.timeseries = false;
+    return Simulation(std::move(s), p.disks);
+}
+
 World make_world(StepKind kind, const TiledPacking &p) {
     const Scenario s = bench_scenario(kind, p.width);
     return std::move(build_world(s, p.disks).world);

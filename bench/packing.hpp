@@ -43,6 +43,7 @@
 #include "core/world.hpp"
 #include "mdem/assembly.hpp"
 #include "mdem/scenario.hpp"
+#include "mdem/simulation.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -106,5 +107,8 @@ TiledPacking file_packing(const std::filesystem::path &csv, double width);
 // A world holding the packing, ready to step from t = 0 (bonds formed, when bonded, at the
 // first step as in mdem run). Refuses a dt above the stability limit (BuildError).
 World make_world(StepKind kind, const TiledPacking &p);
+// The same as a run of the library (mdem/simulation.hpp), stepped by its loop (crack records,
+// the blow-up guard) with no outputs: neither frames nor time-series rows.
+Simulation make_simulation(StepKind kind, const TiledPacking &p);
 
 } // namespace mdem::bench
