@@ -53,8 +53,25 @@ foreach(ref HEAD ${head_ref} packed-refs)
 endforeach()
 configure_file(include/mdem/version.hpp.in ${CMAKE_BINARY_DIR}/generated/mdem/version.hpp @ONLY)
 
+include(GNUInstallDirs)
 add_subdirectory(src)
 add_subdirectory(app)
+
+# cmake --install: the program, the library, its public headers and its CMake package
+# (find_package(mdem) gives the target mdem::mdem; docs/api.md).
+include(CMakePackageConfigHelpers)
+install(TARGETS mdem RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS mdem_shared EXPORT mdemTargets LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/mdem DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+install(FILES ${CMAKE_BINARY_DIR}/generated/mdem/version.hpp
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mdem)
+install(EXPORT mdemTargets NAMESPACE mdem:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mdem)
+configure_package_config_file(cmake/mdemConfig.cmake.in ${CMAKE_BINARY_DIR}/mdemConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mdem)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/mdemConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/mdemConfig.cmake ${CMAKE_BINARY_DIR}/mdemConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/mdem)
 
 if(MDEM_BUILD_TESTS)
   enable_testing()

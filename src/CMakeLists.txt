@@ -34,3 +34,26 @@ file(GLOB MDEM_RUN_SOURCES CONFIGURE_DEPENDS run/*.cpp)
 add_library(mdem_run STATIC ${MDEM_RUN_SOURCES})
 target_link_libraries(mdem_run PUBLIC mdem_scenario mdem_render mdem_io mdem_analysis mdem_core
                       PRIVATE nlohmann_json::nlohmann_json mdem_warnings)
+
+# The library as other projects use it (docs/api.md): one shared libmdem holding every layer,
+# whose interface is the public headers of include/mdem (the standard library only), found
+# with find_package(mdem) after `cmake --install`. The program and the tests link the layers
+# above directly.
+set(MDEM_LAYERS mdem_run mdem_scenario mdem_render mdem_io mdem_analysis mdem_core)
+add_library(mdem_shared SHARED library.cpp)
+# Every object of every layer (a whole archive each), then the layers again for what they
+# link in turn (OpenMP, cairo).
+set(layer_archives)
+foreach(layer ${MDEM_LAYERS})
+  list(APPEND layer_archives $<TARGET_FILE:${layer}>)
+endforeach()
+target_link_libraries(mdem_shared PRIVATE -Wl,--whole-archive ${layer_archives} -Wl,--no-whole-archive
+                      ${MDEM_LAYERS} mdem_warnings)
+target_include_directories(mdem_shared PUBLIC
+                           $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                           $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>
+                           $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(mdem_shared INTERFACE cxx_std_20)
+set_target_properties(mdem_shared PROPERTIES OUTPUT_NAME mdem EXPORT_NAME mdem
+                      VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+add_library(mdem::mdem ALIAS mdem_shared)

@@ -31,3 +31,8 @@ set_tests_properties(Determinism.UnderAThreadLimitOfTwo PairSearch.UnderAThreadL
 
 # The limit-equilibrium tool (tools/lem.py) and its benchmarks, with Python's standard library.
 add_test(NAME tools.lem COMMAND python3 ${CMAKE_SOURCE_DIR}/tests/tools/lem_test.py)
+
+# The installed library from another project: cmake --install, find_package(mdem), a program.
+add_test(NAME library.find_package_consumer
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run.sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR}
+                 "${CMAKE_CXX_FLAGS}")
