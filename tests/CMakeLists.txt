@@ -15,6 +15,9 @@ endfunction()
 mdem_add_gtest(mdem_unit_tests unit/*.cpp)
 mdem_add_gtest(mdem_physics_tests physics/*.cpp)
 mdem_add_gtest(mdem_regression_tests regression/*.cpp)
+# The library test compares the run directory it writes with the program's.
+target_compile_definitions(mdem_regression_tests PRIVATE MDEM_BINARY="$<TARGET_FILE:mdem>")
+add_dependencies(mdem_regression_tests mdem)
 add_subdirectory(cli)
 
 # The same thread-count tests when the runtime gives fewer threads than asked for (two at
