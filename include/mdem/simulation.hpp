@@ -79,6 +79,12 @@ struct ResumeFrom {
     std::filesystem::path scenario_toml, checkpoint;
 };
 
+// The threads every Simulation of the process steps with, from the next step; n <= 0 restores
+// the default (the machine's cores, or OMP_NUM_THREADS). Results are bit for bit the same
+// whatever the count.
+void set_thread_count(int n);
+int thread_count();
+
 // An intact bond: the storage indices of its disks, i < j.
 struct BondPair {
     std::uint32_t i, j;
