@@ -190,9 +190,9 @@ public:
     static Simulation resume(const std::filesystem::path &scenario_toml,
                              const std::filesystem::path &checkpoint);
 
-    struct Impl; // the state, the world and the records (src/run/simulation_impl.hpp)
-    const Impl &impl() const { return *impl_; }
-    Impl &impl() { return *impl_; }
+    // The state behind this interface, for mdem's own code (src/run/simulation_impl.hpp).
+    struct Impl;
+    struct Access;
 
 private:
     void start(const Assembly &assembly, const SimulationOptions &opt);

@@ -41,11 +41,16 @@ struct Simulation::Impl {
     ~Impl();
 };
 
+struct Simulation::Access {
+    static const Impl &impl(const Simulation &sim) { return *sim.impl_; }
+    static Impl &impl(Simulation &sim) { return *sim.impl_; }
+};
+
 inline const World &world_of(const Simulation &sim) {
-    return *sim.impl().world;
+    return *Simulation::Access::impl(sim).world;
 }
 inline World &world_of(Simulation &sim) {
-    return *sim.impl().world;
+    return *Simulation::Access::impl(sim).world;
 }
 
 } // namespace mdem
