@@ -153,12 +153,13 @@ public:
     // Observers are called in the order added; on a resumed run each gets its state back.
     // The Simulation does not own them: an observer must outlive its calls.
     void add_observer(Observer &o);
-    // The run directory of the command line (docs/outputs.md) for this run, kept by the
-    // Simulation: added at t = 0, it is the directory `mdem run` writes, file for file. It
-    // writes the frames from now on at the output times; the tables, final.csv, summary.json
-    // and a checkpoint (so that `mdem run --resume DIR` continues the run) now and when the
-    // run reaches its end. Refuses a directory that is not empty unless `overwrite`, and then
-    // one that is not a run directory (docs/guarantees.md).
+    // The run directory of the command line for this run (README, docs/guarantees.md), kept
+    // by the Simulation. Added at t = 0, it is the directory `mdem run` writes, file for file.
+    // From now on it gets the frames at the output times and a checkpoint at
+    // output.checkpoint_every; now, the scenario, the tables and a checkpoint, as `mdem run`
+    // leaves a run stopped at this time (`mdem run --resume DIR` continues it); at the run's
+    // end (or now, if it is past), final.csv and summary.json too. Refuses a directory that is
+    // not empty unless `overwrite`, and then one that is not a run directory.
     void write_run(const std::filesystem::path &dir, bool overwrite = false);
 
     // n steps, stopping early when a stop is requested or the state blows up (checked every
@@ -203,6 +204,7 @@ private:
     void record_row();
     void one_step();
     RunEnd advance(std::uint64_t target, const RunControl *control);
+    void write_checkpoints(const RunControl *control) const;
     void reached_end(const RunControl *control);
 
     std::unique_ptr<Impl> impl_;

@@ -339,7 +339,11 @@ void Simulation::write_run(const fs::path &dir, bool overwrite) {
     m.observers.push_back(&d);
     m.run_dirs.push_back(std::move(owned));
     checkpoint(dir / "checkpoint.bin");
-    d.finish(*this);
+    // As the command line leaves a run stopped here: the tables; or, at its end, everything.
+    if (steps() >= total_steps())
+        d.finish(*this);
+    else
+        d.interrupted(*this);
 }
 
 void Simulation::record_probes() {
@@ -451,24 +455,26 @@ bool Simulation::stop_requested() const {
     return impl_->stop.load(std::memory_order_relaxed);
 }
 
+// The checkpoint of `control` if it names one, and that of each run directory of write_run.
+void Simulation::write_checkpoints(const RunControl *control) const {
+    if (control && !control->checkpoint.empty())
+        checkpoint(control->checkpoint);
+    for (const auto &d : impl_->run_dirs)
+        checkpoint(d->dir() / "checkpoint.bin");
+}
+
 // The end of the run: the checkpoints first, since the observers write summary.json last,
 // whose presence says the run finished (docs/guarantees.md).
 void Simulation::reached_end(const RunControl *control) {
-    Impl &m = *impl_;
-    if (control && !control->checkpoint.empty())
-        checkpoint(control->checkpoint);
-    for (const auto &d : m.run_dirs)
-        checkpoint(d->dir() / "checkpoint.bin");
-    for (Observer *o : m.observers)
+    write_checkpoints(control);
+    for (Observer *o : impl_->observers)
         o->finish(*this);
 }
 
 RunEnd Simulation::advance(std::uint64_t target, const RunControl *control) {
     Impl &m = *impl_;
     const std::uint64_t total = total_steps();
-    const std::uint64_t ckpt_every =
-        control ? steps_between(m.s.output.checkpoint_every, m.s.run.dt) : 0;
-    const bool checkpoints = control && !control->checkpoint.empty();
+    const std::uint64_t ckpt_every = steps_between(m.s.output.checkpoint_every, m.s.run.dt);
     const std::uint64_t first = m.world->steps() + 1;
     const auto t0 = std::chrono::steady_clock::now();
     const auto elapsed = [&] {
@@ -487,8 +493,8 @@ RunEnd Simulation::advance(std::uint64_t target, const RunControl *control) {
             reached_end(control); // the loop ends here, unless asked for steps past the end
             continue;
         }
-        if (checkpoints && ckpt_every && k % ckpt_every == 0)
-            checkpoint(control->checkpoint);
+        if (ckpt_every && k % ckpt_every == 0)
+            write_checkpoints(control);
         if (m.stop.exchange(false, std::memory_order_relaxed))
             return returned(RunEnd::stop_requested);
         if (control && k == control->stop_at_step)
@@ -513,8 +519,8 @@ RunEnd Simulation::run_until(double t) {
 RunEnd Simulation::run(const RunControl &control) {
     const RunEnd why = advance(total_steps(), &control);
     if (why != RunEnd::finished) {
-        if (why != RunEnd::blew_up && !control.checkpoint.empty())
-            checkpoint(control.checkpoint);
+        if (why != RunEnd::blew_up)
+            write_checkpoints(&control);
         for (Observer *o : impl_->observers)
             o->interrupted(*this);
     }

@@ -169,38 +169,64 @@ TEST(LibrarySimulation, AStopFromAnotherThreadEndsAWholeStepAndTheRunContinues) 
     EXPECT_EQ(rec.finishes, 1);
 }
 
+// The files under `dir`, relative to it, sorted.
+std::vector<std::string> files_under(const std::filesystem::path &dir) {
+    std::vector<std::string> names;
+    for (const auto &e : std::filesystem::recursive_directory_iterator(dir))
+        if (!e.is_directory())
+            names.push_back(std::filesystem::relative(e.path(), dir).string());
+    std::sort(names.begin(), names.end());
+    return names;
+}
+
+// Whether two run directories hold the same files with the same bytes, but for summary.json's
+// wall time and speed.
+void expect_same_run(const std::filesystem::path &a, const std::filesystem::path &b) {
+    const std::vector<std::string> names = files_under(a);
+    ASSERT_EQ(names, files_under(b));
+    EXPECT_GT(names.size(), 10U);
+    for (const std::string &n : names) {
+        const std::string fa = read(a / n), fb = read(b / n);
+        if (n == "summary.json")
+            EXPECT_EQ(without_timing(fa), without_timing(fb));
+        else
+            EXPECT_TRUE(fa == fb) << n << " differs";
+    }
+}
+
+const std::vector<std::string> short_sets = {"run.duration=0.2", "output.every=0.1",
+                                             "output.checkpoint_every=0.1"};
+
+std::filesystem::path cli_run(const testing::TempDir &tmp, const std::string &name) {
+    std::string cmd = std::string(MDEM_BINARY) + " run " + examples + "cliff_modified.toml -q -o " +
+                      (tmp / name).string();
+    for (const std::string &s : short_sets)
+        cmd += " --set " + s;
+    EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    return tmp / name;
+}
+
 TEST(LibrarySimulation, WriteRunAtTheStartIsTheCommandLinesDirectory) {
     testing::TempDir tmp;
-    const std::string cmd = std::string(MDEM_BINARY) + " run " + examples +
-                            "cliff_modified.toml -q -o " + (tmp / "cli").string() +
-                            " --set run.duration=0.2 --set output.every=0.1";
-    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
-
-    Simulation sim(
-        Scenario::load(examples + "cliff_modified.toml", {"run.duration=0.2", "output.every=0.1"}));
+    const auto cli = cli_run(tmp, "cli");
+    Simulation sim(Scenario::load(examples + "cliff_modified.toml", short_sets));
     sim.write_run(tmp / "lib");
     EXPECT_THROW(sim.write_run(tmp / "lib"), ScenarioError); // not over a run without asking
     ASSERT_EQ(sim.run(), RunEnd::finished);
+    expect_same_run(cli, tmp / "lib");
+}
 
-    std::vector<std::string> names;
-    for (const auto &e : std::filesystem::recursive_directory_iterator(tmp / "cli"))
-        names.push_back(std::filesystem::relative(e.path(), tmp / "cli").string());
-    std::vector<std::string> lib_names;
-    for (const auto &e : std::filesystem::recursive_directory_iterator(tmp / "lib"))
-        lib_names.push_back(std::filesystem::relative(e.path(), tmp / "lib").string());
-    std::sort(names.begin(), names.end());
-    std::sort(lib_names.begin(), lib_names.end());
-    ASSERT_EQ(names, lib_names);
-    EXPECT_GT(names.size(), 10U);
-    for (const std::string &n : names) {
-        if (std::filesystem::is_directory(tmp / "cli" / n))
-            continue;
-        const std::string a = read(tmp / "cli" / n), b = read(tmp / "lib" / n);
-        if (n == "summary.json")
-            EXPECT_EQ(without_timing(a), without_timing(b));
-        else
-            EXPECT_TRUE(a == b) << n << " differs";
+TEST(LibrarySimulation, ARunDirectoryLeftMidwayIsContinuedByTheCommandLine) {
+    testing::TempDir tmp;
+    const auto cli = cli_run(tmp, "cli");
+    {
+        Simulation sim(Scenario::load(examples + "cliff_modified.toml", short_sets));
+        sim.write_run(tmp / "lib");
+        ASSERT_EQ(sim.run_until(0.15), RunEnd::finished); // its checkpoint of t = 0.1 stays
     }
+    const std::string cmd = std::string(MDEM_BINARY) + " run -q --resume " + (tmp / "lib").string();
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    expect_same_run(cli, tmp / "lib");
 }
 
 } // namespace
