@@ -476,13 +476,22 @@ RunEnd Simulation::advance(std::uint64_t target, const RunControl *control) {
     const std::uint64_t total = total_steps();
     const std::uint64_t ckpt_every = steps_between(m.s.output.checkpoint_every, m.s.run.dt);
     const std::uint64_t first = m.world->steps() + 1;
-    const auto t0 = std::chrono::steady_clock::now();
-    const auto elapsed = [&] {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    using clock = std::chrono::steady_clock;
+    const auto seconds_since = [](clock::time_point t) {
+        return std::chrono::duration<double>(clock::now() - t).count();
+    };
+    const clock::time_point start = clock::now();
+    // The stepping's wall time and steps, counted into wall_seconds() and steps_run() when
+    // it returns and before the run's end writes its summary (the end's own writing not).
+    clock::time_point counted_from = start;
+    std::uint64_t uncounted_from = first;
+    const auto count = [&] {
+        m.wall += seconds_since(counted_from);
+        m.steps_run += m.world->steps() + 1 - uncounted_from;
+        uncounted_from = m.world->steps() + 1;
     };
     const auto returned = [&](RunEnd why) {
-        m.wall += elapsed();
-        m.steps_run += m.world->steps() + 1 - first;
+        count();
         return why;
     };
     for (std::uint64_t k = first; k <= target; ++k) {
@@ -490,7 +499,9 @@ RunEnd Simulation::advance(std::uint64_t target, const RunControl *control) {
         if ((k % 16 == 0 || k == total) && check_blowup())
             return returned(RunEnd::blew_up);
         if (k == total) {
+            count();
             reached_end(control); // the loop ends here, unless asked for steps past the end
+            counted_from = clock::now();
             continue;
         }
         if (ckpt_every && k % ckpt_every == 0)
@@ -500,8 +511,8 @@ RunEnd Simulation::advance(std::uint64_t target, const RunControl *control) {
         if (control && k == control->stop_at_step)
             return returned(RunEnd::stop_at);
         if (control && (k & 255U) == 0 && control->progress)
-            control->progress(*this,
-                              static_cast<double>(k - first + 1) / std::max(elapsed(), 1e-9));
+            control->progress(*this, static_cast<double>(k - first + 1) /
+                                         std::max(seconds_since(start), 1e-9));
     }
     return returned(RunEnd::finished);
 }

@@ -132,6 +132,11 @@ TEST(LibrarySimulation, SteppedInPiecesItIsTheSameRunAsInOne) {
     EXPECT_EQ(whole.cracks().size(), pieces.cracks().size());
     EXPECT_EQ(pieces.cracks_since(mark).size(), pieces.cracks().size() - mark);
     EXPECT_EQ(pieces.summary().bonds_intact, whole.summary().bonds_intact);
+    // The steps and the wall time of the stepping, counted before the end wrote its summary.
+    EXPECT_EQ(whole.steps_run(), 1000U);
+    EXPECT_EQ(pieces.steps_run(), 1000U);
+    EXPECT_GT(whole.summary().wall_seconds, 0.0);
+    EXPECT_GT(whole.summary().particle_steps_per_second, 0.0);
     EXPECT_EQ(pieces.bonds().size(), whole.summary().bonds_intact);
     EXPECT_GT(pieces.cracks().size(), 0U);
 }
@@ -214,6 +219,9 @@ TEST(LibrarySimulation, WriteRunAtTheStartIsTheCommandLinesDirectory) {
     EXPECT_THROW(sim.write_run(tmp / "lib"), ScenarioError); // not over a run without asking
     ASSERT_EQ(sim.run(), RunEnd::finished);
     expect_same_run(cli, tmp / "lib");
+    for (const auto &dir : {cli, tmp / "lib"})
+        EXPECT_EQ(read(dir / "summary.json").find("\"wall_seconds\": 0.0,"), std::string::npos)
+            << dir << ": the summary's wall time was written before it was counted";
 }
 
 TEST(LibrarySimulation, ARunDirectoryLeftMidwayIsContinuedByTheCommandLine) {
