@@ -78,6 +78,9 @@ if(MDEM_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
+# The Python package (python/): MDEM_BUILD_PYTHON, on when pybind11 and Python are found.
+add_subdirectory(python)
+
 option(MDEM_BUILD_BENCH "Build the benchmarks (bench/, Google Benchmark)" ${PROJECT_IS_TOP_LEVEL})
 if(MDEM_BUILD_BENCH)
   add_subdirectory(bench)

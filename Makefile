@@ -13,7 +13,8 @@ VTK_PYTHON := $(shell dpkg-query -W -f='$${Status}' python3-paraview 2>/dev/null
                 grep -q "install ok installed" || echo python3-vtk9)
 PACKAGES := build-essential cmake git python3 $(VTK_PYTHON) libtomlplusplus-dev libcli11-dev \
             nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev ffmpeg \
-            clang-format
+            clang-format pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest \
+            python3-venv python3-pip python3-setuptools python3-wheel
 FUZZ_PACKAGES := clang libclang-rt-14-dev
 # The study's report computes spectra and draws two charts (tools/paper_report.py).
 PAPER_PACKAGES := python3-numpy python3-matplotlib
@@ -24,7 +25,7 @@ FUZZ_SECONDS ?= 60
 # 160 000 disk-steps a run); the sanitizers see the same code.
 SANITIZE_FLAGS := -O1 -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all
 
-.PHONY: deps deps-fuzz build demo test format-check test-sanitize fuzz paper packing clean bench
+.PHONY: deps deps-fuzz build demo test python format-check test-sanitize fuzz paper packing clean bench
 
 # Installs the Debian packages of the list $(1) that are missing; apt-get runs only when one is.
 # It never removes a package to make room (--no-remove): a conflict stops it, with apt's
@@ -63,6 +64,15 @@ demo: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The Python package mdem (python/, docs/api.md): installs what it needs if missing, builds the
+# module into $(BUILD)/python. Use it from the repository with
+#   PYTHONPATH=build/release/python /usr/bin/python3 -c 'import mdem; print(mdem.__version__)'
+# or install it into a virtual environment (Debian's pip, offline):
+#   python3 -m venv --system-site-packages .venv && .venv/bin/pip install --no-build-isolation .
+python: deps
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DMDEM_BUILD_PYTHON=ON
+	cmake --build $(BUILD) -j $(JOBS) --target mdem_python
 
 # Fails when a C++ file has drifted from .clang-format.
 format-check:
