@@ -5,6 +5,7 @@
 // and takes it back after each step to look for a signal (Ctrl-C: KeyboardInterrupt at the end
 // of a whole step). Nothing here knows the physics; it converts and forwards.
 #include "core/threads.hpp"
+#include "io/number_text.hpp"
 #include "io/run_files.hpp"
 #include "mdem/mdem.hpp"
 #include "run/run_directory.hpp"
@@ -171,10 +172,9 @@ py::dict stabilise_dict(const StabiliseReport &r) {
 // The command line's words for a blow-up (app/run_driver.cpp), as the exception's message;
 // the report's fields as its attributes.
 [[noreturn]] void raise_blowup(const BlowupReport &b) {
-    const std::string text = "the run blew up at step " + std::to_string(b.step) +
-                             " (t = " + py::str(py::float_(b.time)).cast<std::string>() +
-                             " s): disk " + std::to_string(b.disk_id) + " has " + b.what +
-                             ". Likely cause: " + b.cause;
+    const std::string text =
+        "the run blew up at step " + std::to_string(b.step) + " (t = " + fixed_decimals(b.time, 4) +
+        " s): disk " + std::to_string(b.disk_id) + " has " + b.what + ". Likely cause: " + b.cause;
     py::object e = py::reinterpret_borrow<py::object>(g_blowup_error)(text);
     e.attr("step") = b.step;
     e.attr("time") = b.time;
