@@ -28,3 +28,8 @@ if(MDEM_BUILD_TESTS)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/case_test.sh $<TARGET_FILE:mdem_bench_case>
                    ${PROJECT_SOURCE_DIR})
 endif()
+
+# The C++ half of the comparison with the Python module (python_ratio.sh).
+add_executable(mdem_bench_python_step python_step.cpp)
+target_link_libraries(mdem_bench_python_step PRIVATE mdem_run mdem_warnings)
+target_include_directories(mdem_bench_python_step PRIVATE ${CMAKE_BINARY_DIR}/generated)

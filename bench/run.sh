@@ -248,3 +248,9 @@ with open(os.path.join(results, "step.md"), "w") as f:
 print("\n".join(L))
 PY
 echo "run.sh: wrote $results/step.md"
+
+# Stepping from Python against C++ (python_ratio.sh, results/python.md), when the Python
+# module is built.
+if [ "${MDEM_BENCH_TABLE_ONLY:-0}" != 1 ] && ls "$build"/python/mdem/_core*.so >/dev/null 2>&1; then
+    "$here/python_ratio.sh" "$build"
+fi
