@@ -244,10 +244,11 @@ void bind_scenario(py::module_ &m) {
             "path"_a, "overrides"_a = std::vector<std::string>{})
         .def_static("from_toml", &Scenario::from_toml, "text"_a, "source_name"_a = "scenario.toml",
                     "overrides"_a = std::vector<std::string>{})
-        .def("__getitem__", &Scenario::get, "key"_a)
-        .def("__setitem__", &set_key, "key"_a, "value"_a)
+        .def("__getitem__", &Scenario::get, "key"_a, "A key's value as the TOML file holds it.")
+        .def("__setitem__", &set_key, "key"_a, "value"_a,
+             "Sets a key with the checks and messages of `mdem run --set`.")
         .def("keys", [](const Scenario &) { return Scenario::keys(); })
-        .def("toml", &Scenario::toml)
+        .def("toml", &Scenario::toml, "The resolved scenario as TOML (every key).")
         .def("copy", [](const Scenario &s) { return s; })
         .def("__copy__", [](const Scenario &s) { return s; })
         .def(
@@ -287,7 +288,9 @@ void bind_simulation(py::module_ &m) {
                  return Simulation(from);
              }),
              "resume_from"_a)
-        .def_property_readonly("scenario", &Simulation::scenario)
+        .def_property_readonly(
+            "scenario", [](const Simulation &s) { return s.scenario(); },
+            "A copy of the scenario it runs.")
         .def_property_readonly("time", &Simulation::time)
         .def_property_readonly("steps", &Simulation::steps)
         .def_property_readonly("dt", &Simulation::dt)
@@ -329,7 +332,7 @@ void bind_simulation(py::module_ &m) {
         .def_property_readonly("timeseries", &timeseries_columns)
         .def(
             "step", [](Simulation &s, std::uint64_t n) { return advance_to(s, s.steps() + n); },
-            "n"_a = 1)
+            "n"_a = 1, "Takes n steps (fewer if a stop is requested); returns a RunEnd.")
         .def(
             "run_until",
             [](Simulation &s, double t) {
@@ -338,11 +341,14 @@ void bind_simulation(py::module_ &m) {
                            ? RunEnd::finished
                            : advance_to(s, static_cast<std::uint64_t>(k));
             },
-            "t"_a)
+            "t"_a, "Steps to step round(t / dt), nothing if already past; returns a RunEnd.")
         .def("_advance_to", &advance_to, "target"_a)
-        .def("checkpoint", &Simulation::checkpoint, "path"_a)
-        .def("write_run", &Simulation::write_run, "dir"_a, "overwrite"_a = false)
-        .def("request_stop", &Simulation::request_stop)
+        .def("checkpoint", &Simulation::checkpoint, "path"_a,
+             "Writes the whole state to `path`, atomically (Simulation.resume reads it).")
+        .def("write_run", &Simulation::write_run, "dir"_a, "overwrite"_a = false,
+             "Makes `dir` the run directory of `mdem run` for this run (docs/api.md).")
+        .def("request_stop", &Simulation::request_stop,
+             "Asks the stepping call to return at the end of its step (any thread).")
         .def_property_readonly("stop_requested", &Simulation::stop_requested)
         .def_property_readonly("wall_seconds", &Simulation::wall_seconds)
         .def_property_readonly("steps_run", &Simulation::steps_run);
