@@ -26,6 +26,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <unordered_set>
 #include <vector>
 
 namespace py = pybind11;
@@ -185,10 +186,30 @@ py::dict stabilise_dict(const StabiliseReport &r) {
     throw py::error_already_set();
 }
 
+// The Simulations being stepped now, each by one call that released the GIL: a second
+// call to step the same one (from another thread) is refused. Read and changed only with
+// the GIL held.
+std::unordered_set<const Simulation *> g_stepping;
+
+class SteppingGuard {
+public:
+    explicit SteppingGuard(const Simulation &sim) : sim_(&sim) {
+        if (!g_stepping.insert(sim_).second)
+            throw std::runtime_error("this Simulation is being stepped by another thread");
+    }
+    SteppingGuard(const SteppingGuard &) = delete;
+    SteppingGuard &operator=(const SteppingGuard &) = delete;
+    ~SteppingGuard() { g_stepping.erase(sim_); }
+
+private:
+    const Simulation *sim_;
+};
+
 // Steps to step `target`, one step at a time with the GIL released; after each step, with
 // the GIL back, a pending signal's handler runs (Ctrl-C: KeyboardInterrupt, the state at the
 // end of that whole step). Returns how the last step ended; a blow-up raises BlowupError.
 RunEnd advance_to(Simulation &sim, std::uint64_t target) {
+    const SteppingGuard guard(sim);
     RunEnd end = RunEnd::finished;
     while (sim.steps() < target && end == RunEnd::finished) {
         {

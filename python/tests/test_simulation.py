@@ -141,6 +141,10 @@ def test_cracks_probes_timeseries_and_summary(cliff, tmp_path):
 
 
 def test_write_run_gives_the_command_lines_directory(cliff, tmp_path):
+    version = subprocess.run([str(mdem_command()), "--version"], capture_output=True, text=True,
+                             check=True).stdout
+    assert f"({mdem._core.git_hash})" in version, \
+        f"{mdem_command()} and the module are built from other commits: build both"
     sim = mdem.Simulation(cliff)
     sim.write_run(tmp_path / "py")
     sim.run()
@@ -272,3 +276,23 @@ def test_request_stop_from_another_thread(cliff):
     threading.Timer(0.2, sim.request_stop).start()
     assert sim.run() == mdem.RunEnd.stop_requested
     assert 0 < sim.steps < sim.total_steps
+
+
+def test_one_simulation_steps_in_one_thread_at_a_time(cliff):
+    sim = mdem.Simulation(cliff)
+    errors = []
+
+    def step_too():
+        while sim.steps == 0:
+            time.sleep(0.001)
+        try:
+            sim.step()
+        except RuntimeError as e:
+            errors.append(str(e))
+
+    other = threading.Thread(target=step_too)
+    other.start()
+    sim.run_until(1.0)  # 5000 steps, a tenth of a second: the other thread asks meanwhile
+    other.join()
+    assert errors == ["this Simulation is being stepped by another thread"]
+    sim.step()  # and once it is done, any thread may
