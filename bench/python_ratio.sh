@@ -30,18 +30,34 @@ rounds="${MDEM_BENCH_PYTHON_ROUNDS:-7}"
 scenario="$root/examples/cliff_modified.toml"
 mkdir -p "$results"
 
-tmp="$(mktemp)"
-trap 'rm -f "$tmp"' EXIT
-# One round of each first, untimed: the files in the page cache, the core at its clock.
-OMP_NUM_THREADS=1 taskset -c "$core" "$cpp" "$scenario" >/dev/null
-OMP_NUM_THREADS=1 PYTHONPATH="$module" taskset -c "$core" "$python" "$here/python_step.py" "$scenario" >/dev/null
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+# Each round runs fresh copies of the program and of the module: on the development machine
+# one and the same binary ran case b at 21.7 M particle-steps/s from one file and at 31.0 M
+# from a byte-identical copy of it, every time (where the file's pages lie in memory is the
+# likely cause). New copies each round turn that into a spread that the medians see, not a
+# bias of one side.
+fresh() {
+    rm -rf "$tmp/copy"
+    mkdir -p "$tmp/copy"
+    cp "$cpp" "$tmp/copy/"
+    cp -r "$module" "$tmp/copy/python"
+}
+# One round of each first, untimed: the scenario's files in the page cache, the core at its
+# clock.
+fresh
+OMP_NUM_THREADS=1 taskset -c "$core" "$tmp/copy/$(basename "$cpp")" "$scenario" >/dev/null
+OMP_NUM_THREADS=1 PYTHONPATH="$tmp/copy/python" taskset -c "$core" "$python" "$here/python_step.py" \
+    "$scenario" >/dev/null
 for ((k = 1; k <= rounds; ++k)); do
-    c=$(OMP_NUM_THREADS=1 taskset -c "$core" "$cpp" "$scenario")
-    p=$(OMP_NUM_THREADS=1 PYTHONPATH="$module" taskset -c "$core" "$python" "$here/python_step.py" "$scenario")
+    fresh
+    c=$(OMP_NUM_THREADS=1 taskset -c "$core" "$tmp/copy/$(basename "$cpp")" "$scenario")
+    p=$(OMP_NUM_THREADS=1 PYTHONPATH="$tmp/copy/python" taskset -c "$core" "$python" \
+        "$here/python_step.py" "$scenario")
     echo "round $k: C++ $c, Python $p"
-    echo "{\"cpp\": $c, \"python\": $p}" >> "$tmp"
+    echo "{\"cpp\": $c, \"python\": $p}" >> "$tmp/rounds"
 done
-"$python" - "$tmp" "$results" "$core" "$(date -u '+%Y-%m-%d %H:%M UTC')" \
+"$python" - "$tmp/rounds" "$results" "$core" "$(date -u '+%Y-%m-%d %H:%M UTC')" \
     "$(cut -d' ' -f1-3 /proc/loadavg)" <<'PY'
 import json, os, statistics, sys
 
@@ -63,7 +79,8 @@ L = ["# Stepping from Python against C++", "",
      f"- examples/cliff_modified.toml to its end: {first['disks']} disks x {first['steps']} steps, no "
      "output; C++: Simulation::run() (bench/python_step.cpp), Python: mdem.Simulation.run() "
      "(bench/python_step.py: one step a call, the GIL released, signals checked after each)",
-     f"- {len(rounds)} rounds, alternating; medians", "",
+     f"- {len(rounds)} rounds, alternating, each from fresh copies of the program and the module "
+     "(python_ratio.sh says why); medians", "",
      "| | particle-steps/s (median) | ns/particle-step |", "|---|---:|---:|",
      f"| C++ | {cpp / 1e6:.2f} M | {1e9 / cpp:.1f} |",
      f"| Python | {py / 1e6:.2f} M | {1e9 / py:.1f} |", "",
