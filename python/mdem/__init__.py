@@ -74,7 +74,8 @@ class Simulation(_core.Simulation):
     keeps the Simulation alive while it exists (its ``.base``).
 
     Stepping (``step``, ``run_until``, ``run``) releases the GIL; Ctrl-C stops it at the end
-    of a whole step with KeyboardInterrupt, and a state that blows up raises BlowupError.
+    of the step it came in with KeyboardInterrupt, and a state that blows up raises
+    BlowupError.
     """
 
     def __init__(self, scenario, force=False):

@@ -4,7 +4,6 @@
 // base is the Simulation, which it keeps alive). Stepping releases the GIL, one step at a time,
 // and takes it back after each step to look for a signal (Ctrl-C: KeyboardInterrupt at the end
 // of a whole step). Nothing here knows the physics; it converts and forwards.
-#include "core/threads.hpp"
 #include "io/number_text.hpp"
 #include "io/run_files.hpp"
 #include "mdem/mdem.hpp"
@@ -17,7 +16,10 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <algorithm>
+#include <atomic>
+#include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
@@ -205,16 +207,76 @@ private:
     const Simulation *sim_;
 };
 
-// Steps to step `target`, one step at a time with the GIL released; after each step, with
-// the GIL back, a pending signal's handler runs (Ctrl-C: KeyboardInterrupt, the state at the
-// end of that whole step). Returns how the last step ended; a blow-up raises BlowupError.
+// SIGINT while stepping, seen without the GIL: Python's own handler of the signal only notes
+// it for the interpreter, which runs the Python handler when a thread holding the GIL looks.
+// Taking the GIL back after every step to look would cost each step a wait of up to the
+// interpreter's switch interval (5 ms) whenever another Python thread is busy. So, while a
+// call steps, a handler of ours counts the signals and then calls Python's; the stepping
+// loop ends at the end of the step in which the count changed, and takes the GIL to let
+// Python's handler run (KeyboardInterrupt). Installed by the first stepping call, restored by
+// the last (both with the GIL held); only over a handler that is a function (Python's), not
+// SIG_DFL or SIG_IGN.
+std::atomic<std::uint64_t> g_interrupts{0};
+static_assert(std::atomic<std::uint64_t>::is_always_lock_free, "a signal handler stores to it");
+struct sigaction g_python_handler {};
+int g_watching = 0;
+bool g_installed = false;
+
+extern "C" void count_interrupt(int sig, siginfo_t *info, void *context) {
+    g_interrupts.fetch_add(1, std::memory_order_relaxed);
+    if ((g_python_handler.sa_flags & SA_SIGINFO) != 0)
+        g_python_handler.sa_sigaction(sig, info, context);
+    else
+        g_python_handler.sa_handler(sig);
+}
+
+class InterruptWatch {
+public:
+    InterruptWatch() {
+        if (g_watching++ > 0 || sigaction(SIGINT, nullptr, &g_python_handler) != 0)
+            return;
+        const bool function =
+            (g_python_handler.sa_flags & SA_SIGINFO) != 0 ||
+            (g_python_handler.sa_handler != SIG_DFL && g_python_handler.sa_handler != SIG_IGN);
+        if (!function)
+            return;
+        struct sigaction ours = g_python_handler;
+        ours.sa_flags |= SA_SIGINFO;
+        ours.sa_sigaction = count_interrupt;
+        g_installed = sigaction(SIGINT, &ours, nullptr) == 0;
+    }
+    InterruptWatch(const InterruptWatch &) = delete;
+    InterruptWatch &operator=(const InterruptWatch &) = delete;
+    ~InterruptWatch() {
+        if (--g_watching == 0 && g_installed) {
+            sigaction(SIGINT, &g_python_handler, nullptr);
+            g_installed = false;
+        }
+    }
+};
+
+// How long a stepping call runs without the GIL at most before it takes it back to run the
+// Python handlers of other signals than SIGINT (whose handler ends the stretch at once).
+constexpr std::chrono::milliseconds gil_free_stretch{50};
+
+// Steps to step `target`, one whole step at a time, with the GIL released: it is taken back
+// at the end of the step in which a SIGINT came (Ctrl-C: KeyboardInterrupt, the state that of
+// a whole step) and at least every gil_free_stretch, and then the pending signals' Python
+// handlers run. Returns how the last step ended; a blow-up raises BlowupError.
 RunEnd advance_to(Simulation &sim, std::uint64_t target) {
     const SteppingGuard guard(sim);
+    const InterruptWatch watch;
     RunEnd end = RunEnd::finished;
     while (sim.steps() < target && end == RunEnd::finished) {
         {
             py::gil_scoped_release release;
-            end = sim.step(1);
+            const std::uint64_t seen = g_interrupts.load(std::memory_order_relaxed);
+            const auto stretch_end = std::chrono::steady_clock::now() + gil_free_stretch;
+            do
+                end = sim.step(1);
+            while (sim.steps() < target && end == RunEnd::finished &&
+                   g_interrupts.load(std::memory_order_relaxed) == seen &&
+                   std::chrono::steady_clock::now() < stretch_end);
         }
         if (PyErr_CheckSignals() != 0)
             throw py::error_already_set();

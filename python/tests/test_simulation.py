@@ -262,12 +262,17 @@ def test_stepping_releases_the_gil(cliff):
     counter = threading.Thread(target=count)
     counter.start()
     try:
+        started = time.monotonic()
         sim.run_until(0.2)  # about 30 ms of stepping; held, the GIL would keep the counter at 0
+        took = time.monotonic() - started
         during = counts[0]
     finally:
         done.set()
         counter.join()
     assert during > 1000
+    # Nor is it taken back after every step: beside a busy thread each would wait for it for
+    # up to the switch interval, 1000 steps 5 s.
+    assert took < 1.5
 
 
 def test_request_stop_from_another_thread(cliff):
