@@ -121,7 +121,8 @@ class Simulation(_core.Simulation):
     def cracks(self):
         """Every crack event so far, as cracks.csv's columns: time, id_i, id_j, x, z, nx, nz,
         strain (arrays), mode (the criterion: tension or shear) and branch (tension,
-        shear_stretched or shear_compressed: eqs. 14, 16, 15) as arrays of str."""
+        shear_stretched or shear_compressed: eqs. 14, 16, 15) as arrays of str; and i, j, the
+        pair's storage indices, the rows of ``positions`` and the other views."""
         return self.cracks_since(0)
 
     def cracks_since(self, mark):
@@ -131,6 +132,11 @@ class Simulation(_core.Simulation):
         code = columns.pop("break_mode")
         columns["mode"] = _CRITERION_NAMES[code]
         columns["branch"] = _BRANCH_NAMES[code]
+        ids = self.ids
+        row_of = np.empty(int(ids.max()) + 1 if len(ids) else 0, dtype=np.int64)
+        row_of[ids] = np.arange(len(ids), dtype=np.int64)
+        columns["i"] = row_of[columns["id_i"]]
+        columns["j"] = row_of[columns["id_j"]]
         return columns
 
     def __repr__(self):

@@ -110,8 +110,11 @@ def test_cracks_probes_timeseries_and_summary(cliff, tmp_path):
     sim.run()
     cracks = sim.cracks
     header, rows = read_csv(tmp_path / "run" / "cracks.csv")
-    assert list(cracks) == header
+    assert list(cracks) == header + ["i", "j"]
     assert sim.crack_count == len(rows) > mark > 0
+    # i and j are the rows of the views that hold the pair's disks.
+    assert np.array_equal(sim.ids[cracks["i"]], cracks["id_i"])
+    assert np.array_equal(sim.ids[cracks["j"]], cracks["id_j"])
     for k, name in enumerate(header):
         column = [row[k] for row in rows]
         if cracks[name].dtype.kind == "U":
