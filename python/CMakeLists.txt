@@ -39,7 +39,17 @@ if(MDEM_BUILD_TESTS)
   add_test(NAME python.pytest
            COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-  set_tests_properties(python.pytest PROPERTIES
-                       ENVIRONMENT "PYTHONPATH=${MDEM_PYTHON_DIR};MDEM_EXE=$<TARGET_FILE:mdem>"
-                       TIMEOUT 300)
+  set(python_test_env "PYTHONPATH=${MDEM_PYTHON_DIR};MDEM_EXE=$<TARGET_FILE:mdem>")
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=address")
+    # The sanitized suite (make test-sanitize): the interpreter is not built with the
+    # sanitizers, so their runtimes are loaded first; its own allocations are not ours to
+    # report, so leaks are not checked here (the C++ suites check them).
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+                    OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so
+                    OUTPUT_VARIABLE ubsan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND python_test_env "LD_PRELOAD=${asan_runtime} ${ubsan_runtime}"
+         "ASAN_OPTIONS=detect_leaks=0")
+  endif()
+  set_tests_properties(python.pytest PROPERTIES ENVIRONMENT "${python_test_env}" TIMEOUT 300)
 endif()

@@ -1,9 +1,9 @@
 // The _core module of the Python package mdem (python/mdem/__init__.py is the rest): the
 // Scenario and the Simulation of the C++ library, its errors as Python exceptions, and the
 // disks' state as read-only NumPy views of the Simulation's own arrays (no copy; each view's
-// base is the Simulation, which it keeps alive). Stepping releases the GIL, one step at a time,
-// and takes it back after each step to look for a signal (Ctrl-C: KeyboardInterrupt at the end
-// of a whole step). Nothing here knows the physics; it converts and forwards.
+// base is the Simulation, which it keeps alive). Stepping releases the GIL and takes it back
+// at the end of the step in which a SIGINT came (Ctrl-C: KeyboardInterrupt at the end of a
+// whole step; advance_to). Nothing here knows the physics; it converts and forwards.
 #include "io/number_text.hpp"
 #include "io/run_files.hpp"
 #include "mdem/mdem.hpp"
