@@ -235,10 +235,7 @@ int run_command(const RunOptions &opt) {
         }
         progress.done();
         if (end == RunEnd::blew_up) {
-            const BlowupReport &b = *sim.blowup();
-            std::cerr << "mdem: error: the run blew up at step " << b.step
-                      << " (t = " << fixed_decimals(b.time, 4) << " s): disk " << b.disk_id
-                      << " has " << b.what << ". Likely cause: " << b.cause << ". The state is in "
+            std::cerr << "mdem: error: " << sim.blowup()->text() << ". The state is in "
                       << (p.dir / "blowup.vtp").string() << "\n";
             return 3;
         }

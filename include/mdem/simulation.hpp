@@ -64,6 +64,10 @@ struct BlowupReport {
     std::int64_t disk_id = 0; // stable id
     std::string what;         // what was seen
     std::string cause;        // the likely cause, in words
+
+    // In a sentence: "the run blew up at step 812 (t = 0.1624 s): disk 17 has ... . Likely
+    // cause: ...".
+    std::string text() const;
 };
 
 struct RunControl {

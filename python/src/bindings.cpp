@@ -4,7 +4,6 @@
 // base is the Simulation, which it keeps alive). Stepping releases the GIL and takes it back
 // at the end of the step in which a SIGINT came (Ctrl-C: KeyboardInterrupt at the end of a
 // whole step; advance_to). Nothing here knows the physics; it converts and forwards.
-#include "io/number_text.hpp"
 #include "io/run_files.hpp"
 #include "mdem/mdem.hpp"
 #include "run/run_directory.hpp"
@@ -175,10 +174,7 @@ py::dict stabilise_dict(const StabiliseReport &r) {
 // The command line's words for a blow-up (app/run_driver.cpp), as the exception's message;
 // the report's fields as its attributes.
 [[noreturn]] void raise_blowup(const BlowupReport &b) {
-    const std::string text =
-        "the run blew up at step " + std::to_string(b.step) + " (t = " + fixed_decimals(b.time, 4) +
-        " s): disk " + std::to_string(b.disk_id) + " has " + b.what + ". Likely cause: " + b.cause;
-    py::object e = py::reinterpret_borrow<py::object>(g_blowup_error)(text);
+    py::object e = py::reinterpret_borrow<py::object>(g_blowup_error)(b.text());
     e.attr("step") = b.step;
     e.attr("time") = b.time;
     e.attr("disk_id") = b.disk_id;

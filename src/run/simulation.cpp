@@ -439,6 +439,11 @@ bool Simulation::check_blowup() {
     return true;
 }
 
+std::string BlowupReport::text() const {
+    return "the run blew up at step " + std::to_string(step) + " (t = " + fixed_decimals(time, 4) +
+           " s): disk " + std::to_string(disk_id) + " has " + what + ". Likely cause: " + cause;
+}
+
 const std::optional<BlowupReport> &Simulation::blowup() const {
     return impl_->blowup;
 }
