@@ -2,7 +2,7 @@
 # Stepping from Python against stepping from C++: the same scenario (the paper's case b,
 # examples/cliff_modified.toml, 772 disks x 20000 steps, no output) run to its end by
 # Simulation::run() in C++ (mdem_bench_python_step) and by Simulation.run() of the package
-# mdem (python_step.py: one step at a time with the GIL released, signals checked after each),
+# mdem (python_step.py: the steps taken with the GIL released, given back at a SIGINT or every 50 ms),
 # alternating, each pinned to one core, one thread; the medians and their ratio go to
 #   bench/results/python.md      the table
 #   bench/results/python.json    every round
@@ -78,7 +78,7 @@ L = ["# Stepping from Python against C++", "",
      f"- CPU: {cpu}; both pinned to core {core} (taskset), one thread",
      f"- examples/cliff_modified.toml to its end: {first['disks']} disks x {first['steps']} steps, no "
      "output; C++: Simulation::run() (bench/python_step.cpp), Python: mdem.Simulation.run() "
-     "(bench/python_step.py: one step a call, the GIL released, signals checked after each)",
+     "(bench/python_step.py: the steps taken with the GIL released, given back at a SIGINT or every 50 ms)",
      f"- {len(rounds)} rounds, alternating, each from fresh copies of the program and the module "
      "(python_ratio.sh says why); medians", "",
      "| | particle-steps/s (median) | ns/particle-step |", "|---|---:|---:|",
