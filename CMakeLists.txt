@@ -26,7 +26,9 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 # Reproducible floating point: no fused multiply-add contraction. No errno from the maths
 # library (the same values; a square root then stays inline, and loops of them vectorise).
-add_compile_options(-ffp-contract=off -fno-math-errno)
+# No semantic interposition: position-independent code (above) may then still call and
+# inline the functions of its own library directly, as without it (bench/README.md).
+add_compile_options(-ffp-contract=off -fno-math-errno -fno-semantic-interposition)
 
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
