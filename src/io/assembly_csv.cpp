@@ -157,6 +157,40 @@ public:
         return v;
     }
 
+    // Refuses two disks with the same centre (the contact normal between them is undefined
+    // and they would stay superposed), naming the later line and the earlier one. Sorts the
+    // disks by (x, z), so O(n log n); of several such pairs, the one whose later line comes
+    // first is named.
+    void refuse_coincident(const Assembly &a, const std::vector<std::size_t> &lines) const {
+        std::vector<std::size_t> order(a.size());
+        for (std::size_t i = 0; i < order.size(); ++i)
+            order[i] = i;
+        const auto by_centre = [&a](std::size_t i, std::size_t j) {
+            if (a.x[i] != a.x[j])
+                return a.x[i] < a.x[j];
+            if (a.z[i] != a.z[j])
+                return a.z[i] < a.z[j];
+            return i < j;
+        };
+        std::sort(order.begin(), order.end(), by_centre);
+        std::size_t first = SIZE_MAX, second = SIZE_MAX;
+        for (std::size_t k = 1; k < order.size(); ++k) {
+            const std::size_t i = order[k - 1], j = order[k];
+            if (a.x[i] == a.x[j] && a.z[i] == a.z[j] && (second == SIZE_MAX || j < second)) {
+                // i is the first of its run of equal centres only if the run starts at k - 1.
+                std::size_t lead = k - 1;
+                while (lead > 0 && a.x[order[lead - 1]] == a.x[j] && a.z[order[lead - 1]] == a.z[j])
+                    --lead;
+                first = order[lead];
+                second = j;
+            }
+        }
+        if (second != SIZE_MAX)
+            fail(lines[second], "the disk has the centre of line " + std::to_string(lines[first]) +
+                                    " (x = " + number_text(a.x[first]) + ", z = " +
+                                    number_text(a.z[first]) + "): two disks in one place");
+    }
+
 private:
     const std::filesystem::path &path_;
 };
@@ -203,6 +237,7 @@ Assembly read_assembly_csv(const std::filesystem::path &path) {
         parser.fail(0, "cannot open for reading: " + std::generic_category().message(errno));
 
     Assembly a;
+    std::vector<std::size_t> lines;   // the line of each disk
     std::vector<std::size_t> columns; // empty until the header is read
     std::uintmax_t total = 0;
     std::size_t line_no = 0;
@@ -234,6 +269,7 @@ Assembly read_assembly_csv(const std::filesystem::path &path) {
         if (!(row[2] > 0.0))
             parser.fail(line_no, "radius r must be positive, found " + number_text(row[2]));
         a.add(row[0], row[1], row[2], row[3], row[4], row[5]);
+        lines.push_back(line_no);
     }
     if (in.bad())
         parser.fail(line_no, "read error: " + std::generic_category().message(errno));
@@ -241,6 +277,7 @@ Assembly read_assembly_csv(const std::filesystem::path &path) {
         parser.fail(line_no, "no header line (the file is empty or holds only comments)");
     if (a.size() == 0)
         parser.fail(line_no, "no disks after the header");
+    parser.refuse_coincident(a, lines);
     return a;
 }
 

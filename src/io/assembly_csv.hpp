@@ -31,7 +31,8 @@ void write_assembly_csv(ByteSink &out, const ParticleStore &p);
 // header: columns x,z,r required, vx,vz,omega optional, in any order, each at most once;
 // spaces around fields are allowed. Every error throws IoError with the message
 // `<path>:<line>: <problem>`; line 0 stands for the file as a whole (cannot be opened,
-// larger than max_assembly_csv_bytes).
+// larger than max_assembly_csv_bytes). Two disks with the same centre (x, z), such as a line
+// copied twice, are refused: the message is at the later line and names the earlier one.
 Assembly read_assembly_csv(const std::filesystem::path &path);
 
 // The disks of p that are active and not fixed, with their current state, in the order of

@@ -291,6 +291,10 @@ bad_input)
     # A bad assembly file: one line naming the file and the line, exit 2.
     printf 'x,z,r\n1.0,0.5,0.1\n2.0,oops,0.1\n' >"$work/bad.csv"
     expect_refused "bad.csv:3" run "$t" --set packing.method=file --set "packing.file=$work/bad.csv"
+    # The same disk twice (a line copied): refused at the later line, naming the earlier one.
+    printf 'x,z,r\n1.0,0.5,0.1\n1.5,0.2,0.1\n1.2,0.5,0.1\n1.5,0.2,0.1\n' >"$work/twice.csv"
+    expect_refused "$work/twice.csv:5: the disk has the centre of line 3 (x = 1.5, z = 0.2): two disks in one place" \
+        run "$t" --set packing.method=file --set "packing.file=$work/twice.csv"
     # Too big for the machine: refused up front with an estimate.
     expect_refused "of memory; this machine has" run "$t" --set packing.count=0 \
         --set packing.width=3000 --set packing.height=1000

@@ -363,6 +363,20 @@ TEST(AssemblyCsv, ErrorsNamePathAndLine) {
     }
 }
 
+TEST(AssemblyCsv, RefusesTwoDisksWithTheSameCentreNamingBothLines) {
+    TempDir dir;
+    const std::string msg = csv_error(dir, "twice.csv",
+                                      "# a line copied\nx,z,r\n1.5,0.2,0.1\n0.5,0.2,0.1\n"
+                                      "0.5,0.4,0.1\n1.5,0.2,0.12\n0.5,0.4,0.1\n");
+    EXPECT_EQ(msg, (dir / "twice.csv").string() +
+                       ":6: the disk has the centre of line 3 (x = 1.5, z = 0.2): two disks in "
+                       "one place");
+    // Centres that differ in one coordinate only, however little, are two places.
+    write_file_atomic(dir / "near.csv", "x,z,r\n1.5,0.2,0.1\n1.5,0.2000000000000001,0.1\n"
+                                        "1.5000000000000002,0.2,0.1\n");
+    EXPECT_EQ(read_assembly_csv(dir / "near.csv").size(), 3U);
+}
+
 TEST(AssemblyCsv, MissingFileThrows) {
     TempDir dir;
     const fs::path p = dir / "absent.csv";
