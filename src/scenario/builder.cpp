@@ -20,9 +20,10 @@ std::string where(const Scenario &s) {
     return s.path.empty() ? std::string("scenario") : s.path;
 }
 
-std::string fmt(double v) {
+// Six significant digits, or `digits` (three for the figures of a warning).
+std::string fmt(double v, int digits = 6) {
     std::ostringstream o;
-    o.precision(6);
+    o.precision(digits);
     o << v;
     return o.str();
 }
@@ -248,6 +249,97 @@ Assembly from_file(const Scenario &s) {
     return a;
 }
 
+// The deepest overlap of a world about to start, relative to the radius it is measured
+// against: between two disks (at least one not fixed) relative to the smaller radius, or of a
+// disk below the flat floor relative to its own.
+struct DeepestOverlap {
+    double fraction = 0.0;
+    double depth = 0.0;                     // m
+    std::size_t i = SIZE_MAX, j = SIZE_MAX; // j == SIZE_MAX: disk i and the flat floor
+    double x = 0.0, z = 0.0;                // the middle of the overlap
+};
+
+// Pairs from a grid of cells 2 r_max wide, the disks sorted by cell: O(n log n). The pairs are
+// visited in the order of the sorted disks, and a deeper one must be strictly deeper, so the
+// same world gives the same result on every run.
+DeepestOverlap deepest_overlap(const Scenario &s, const ParticleStore &p) {
+    DeepestOverlap best;
+    const std::size_t n = p.size();
+    double r_max = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+        r_max = std::max(r_max, p.r[i]);
+    if (n == 0 || !(r_max > 0.0))
+        return best;
+    const double cell = 2.0 * r_max;
+    using Cell = std::pair<std::int64_t, std::int64_t>;
+    const auto cell_of = [&](std::size_t i) {
+        return Cell{static_cast<std::int64_t>(std::floor(p.x[i] / cell)),
+                    static_cast<std::int64_t>(std::floor(p.z[i] / cell))};
+    };
+    std::vector<std::pair<Cell, std::size_t>> sorted(n);
+    for (std::size_t i = 0; i < n; ++i)
+        sorted[i] = {cell_of(i), i};
+    std::sort(sorted.begin(), sorted.end());
+    const auto consider = [&best](double depth, double fraction, std::size_t i, std::size_t j,
+                                  double x, double z) {
+        if (fraction > best.fraction)
+            best = {fraction, depth, i, j, x, z};
+    };
+    const bool flat_floor = s.box.bottom && s.box.floor == BoxSpec::Floor::flat;
+    const double base = floor_level(s);
+    for (const auto &[c, i] : sorted) {
+        if (flat_floor && !p.fixed[i] && p.z[i] - p.r[i] < base) {
+            const double depth = base - (p.z[i] - p.r[i]);
+            consider(depth, depth / p.r[i], i, SIZE_MAX, p.x[i], base);
+        }
+        for (std::int64_t dx = -1; dx <= 1; ++dx)
+            for (std::int64_t dz = -1; dz <= 1; ++dz) {
+                const Cell near{c.first + dx, c.second + dz};
+                auto it = std::lower_bound(sorted.begin(), sorted.end(),
+                                           std::pair<Cell, std::size_t>{near, 0});
+                for (; it != sorted.end() && it->first == near; ++it) {
+                    const std::size_t j = it->second;
+                    if (j <= i || (p.fixed[i] && p.fixed[j]))
+                        continue;
+                    const double ex = p.x[j] - p.x[i], ez = p.z[j] - p.z[i];
+                    const double dist = std::sqrt(ex * ex + ez * ez);
+                    const double depth = p.r[i] + p.r[j] - dist;
+                    if (!(depth > 0.0))
+                        continue;
+                    // The middle of the overlap, on the line of centres.
+                    const double t = dist > 0.0 ? (p.r[i] - 0.5 * depth) / dist : 0.0;
+                    consider(depth, depth / std::min(p.r[i], p.r[j]), i, j, p.x[i] + t * ex,
+                             p.z[i] + t * ez);
+                }
+            }
+    }
+    return best;
+}
+
+// The warning for a packing file that does not start at rest, or nothing.
+void warn_start_overlap(const Scenario &s, const ParticleStore &p,
+                        std::vector<std::string> &warnings) {
+    const DeepestOverlap d = deepest_overlap(s, p);
+    if (!(d.fraction > start_overlap_warn_fraction))
+        return;
+    const auto id = [&p](std::size_t k) { return std::to_string(p.id[k]); };
+    const std::string depth =
+        fmt(d.depth * 1e3, 3) + " mm, " + fmt(100.0 * d.fraction, 3) + " % of ";
+    std::string what;
+    if (d.j == SIZE_MAX)
+        what = "the disk with id " + id(d.i) + " sinks into the floor by " + depth + "its radius";
+    else if (p.fixed[d.i] || p.fixed[d.j])
+        what = "the disk with id " + id(p.fixed[d.i] ? d.j : d.i) +
+               " sinks into a grain of the rough floor by " + depth + "the smaller radius";
+    else
+        what = "the disks with ids " + id(d.i) + " and " + id(d.j) + " overlap by " + depth +
+               "the smaller radius";
+    warnings.push_back(s.packing.file + ": " + what + ", at (" + fmt(d.x, 3) + ", " + fmt(d.z, 3) +
+                       "), the deepest overlap of the packing (more than " +
+                       fmt(100.0 * start_overlap_warn_fraction) +
+                       " %): the run starts with stored elastic energy");
+}
+
 // Keeps the disks whose centre lies on or under the slope through the lower right corner of
 // the packing, (width, floor level), rising to the left at cut.angle_deg.
 Assembly cut_slope(const Scenario &s, const Assembly &a) {
@@ -418,6 +510,8 @@ BuiltWorld build_world(const Scenario &s, const Assembly &uncut, bool force) {
         out.warnings.push_back("run.dt " + fmt(s.run.dt) + " s is above " + detail + " (forced)");
     else if (s.run.dt > 0.8 * limit)
         out.warnings.push_back("run.dt " + fmt(s.run.dt) + " s is within 20 % of " + detail);
+    if (s.packing.method == PackingSpec::Method::file)
+        warn_start_overlap(s, w.particles, out.warnings);
     return out;
 }
 

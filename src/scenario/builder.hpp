@@ -38,14 +38,23 @@ Assembly make_assembly(const Scenario &s, const BuildProgress &progress = {}, bo
 // A world holding the assembly (plus the rough floor's grains when box.floor = "rough"),
 // initialised and ready to step. Refuses a dt above the stability limit unless `force`.
 
+// A packing read from a file (packing.method = "file") in which two disks overlap, or a disk
+// sinks into the floor (below the flat floor, or into a grain of the rough one), by more than
+// this fraction of the radius (the smaller one of a pair) does not start at rest: build_world
+// warns, naming the deepest. Disks settled under gravity press into each other by their
+// contact overlap, up to 4.8 % of the radius in examples/cliff_packing.csv (10 m by 3 m), so
+// the bound lies above that.
+inline constexpr double start_overlap_warn_fraction = 0.08;
+
 struct BuiltWorld {
     World world;
     StabilityLimit limit;
     std::vector<std::string> warnings;
 };
-// The cut ([cut]) is applied to the assembly first. The disks are stored in storage_order();
-// each keeps its place in the cut assembly as its id. Building runs no physics: the
-// stabilising stage is the run's (src/run/stabilise.hpp), and after it drive_base_layer.
+// The cut ([cut]) is applied to the assembly first. With packing.method = "file", a packing
+// overlapping by more than start_overlap_warn_fraction adds a warning. The disks are stored in
+// storage_order(); each keeps its place in the cut assembly as its id. Building runs no physics:
+// the stabilising stage is the run's (src/run/stabilise.hpp), and after it drive_base_layer.
 BuiltWorld build_world(const Scenario &s, const Assembly &a, bool force = false);
 // With base-layer shaking, makes the disks inside the box whose lowest point is within a
 // quarter of their radius of the floor (or the rough floor's grain tops) move with the base;

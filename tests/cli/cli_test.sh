@@ -584,6 +584,14 @@ assembly_and_probe)
     "$mdem" run "$t" -o "$work/on_floor" -q --set packing.method=file \
         --set "packing.file=$work/on_floor.csv" --set box.right=false --set box.remove=none \
         --set run.duration=0.01 || fail "a disk on the floor beyond the box refused"
+    # Two disks pressed into each other by 20 % of their radius: the run starts, with a warning.
+    printf 'x,z,r\n0.5,0.1,0.1\n0.68,0.1,0.1\n' >"$work/pressed.csv"
+    out=$("$mdem" run "$t" -o "$work/pressed" -q --set packing.method=file \
+        --set "packing.file=$work/pressed.csv" --set box.remove=none --set run.duration=0.01 2>&1) ||
+        fail "an overlapping packing refused: $out"
+    grep -qF "mdem: warning: $work/pressed.csv: the disks with ids 0 and 1 overlap by 20 mm, 20 % of the smaller radius, at (0.59, 0.1)" <<<"$out" ||
+        fail "no overlap warning: $out"
+    grep -qF "the run starts with stored elastic energy" <<<"$out" || fail "overlap warning: $out"
     printf 'x,z,r\n0.5,0.1,0.1\n4.8,0.1,0.1\n' >"$work/past.csv"
     expect_refused "$work/past.csv: disk 2 at (4.8, 0.1) lies outside the box" run "$t" \
         --set packing.method=file --set "packing.file=$work/past.csv" --set box.right=false \
