@@ -259,67 +259,45 @@ struct DeepestOverlap {
     double x = 0.0, z = 0.0;                // the middle of the overlap
 };
 
-// Pairs from a grid of cells 2 r_max wide, the disks sorted by cell: O(n log n). The pairs are
-// visited in the order of the sorted disks, and a deeper one must be strictly deeper, so the
-// same world gives the same result on every run.
-DeepestOverlap deepest_overlap(const Scenario &s, const ParticleStore &p) {
+// The pairs of the world's neighbour list (every pair within reach, built by initialise()),
+// in its order, and each disk against the flat floor; a deeper one must be strictly deeper, so
+// the same world gives the same result on every run.
+DeepestOverlap deepest_overlap(const Scenario &s, const World &w) {
     DeepestOverlap best;
-    const std::size_t n = p.size();
-    double r_max = 0.0;
-    for (std::size_t i = 0; i < n; ++i)
-        r_max = std::max(r_max, p.r[i]);
-    if (n == 0 || !(r_max > 0.0))
-        return best;
-    const double cell = 2.0 * r_max;
-    using Cell = std::pair<std::int64_t, std::int64_t>;
-    const auto cell_of = [&](std::size_t i) {
-        return Cell{static_cast<std::int64_t>(std::floor(p.x[i] / cell)),
-                    static_cast<std::int64_t>(std::floor(p.z[i] / cell))};
-    };
-    std::vector<std::pair<Cell, std::size_t>> sorted(n);
-    for (std::size_t i = 0; i < n; ++i)
-        sorted[i] = {cell_of(i), i};
-    std::sort(sorted.begin(), sorted.end());
+    const ParticleStore &p = w.particles;
     const auto consider = [&best](double depth, double fraction, std::size_t i, std::size_t j,
                                   double x, double z) {
         if (fraction > best.fraction)
             best = {fraction, depth, i, j, x, z};
     };
-    const bool flat_floor = s.box.bottom && s.box.floor == BoxSpec::Floor::flat;
-    const double base = floor_level(s);
-    for (const auto &[c, i] : sorted) {
-        if (flat_floor && !p.fixed[i] && p.z[i] - p.r[i] < base) {
-            const double depth = base - (p.z[i] - p.r[i]);
-            consider(depth, depth / p.r[i], i, SIZE_MAX, p.x[i], base);
-        }
-        for (std::int64_t dx = -1; dx <= 1; ++dx)
-            for (std::int64_t dz = -1; dz <= 1; ++dz) {
-                const Cell near{c.first + dx, c.second + dz};
-                auto it = std::lower_bound(sorted.begin(), sorted.end(),
-                                           std::pair<Cell, std::size_t>{near, 0});
-                for (; it != sorted.end() && it->first == near; ++it) {
-                    const std::size_t j = it->second;
-                    if (j <= i || (p.fixed[i] && p.fixed[j]))
-                        continue;
-                    const double ex = p.x[j] - p.x[i], ez = p.z[j] - p.z[i];
-                    const double dist = std::sqrt(ex * ex + ez * ez);
-                    const double depth = p.r[i] + p.r[j] - dist;
-                    if (!(depth > 0.0))
-                        continue;
-                    // The middle of the overlap, on the line of centres.
-                    const double t = dist > 0.0 ? (p.r[i] - 0.5 * depth) / dist : 0.0;
-                    consider(depth, depth / std::min(p.r[i], p.r[j]), i, j, p.x[i] + t * ex,
-                             p.z[i] + t * ez);
-                }
+    if (s.box.bottom && s.box.floor == BoxSpec::Floor::flat) {
+        const double base = floor_level(s);
+        for (std::size_t i = 0; i < p.size(); ++i)
+            if (!p.fixed[i] && p.z[i] - p.r[i] < base) {
+                const double depth = base - (p.z[i] - p.r[i]);
+                consider(depth, depth / p.r[i], i, SIZE_MAX, p.x[i], base);
             }
+    }
+    for (const PairContact &pc : w.neighbours().pairs()) {
+        const std::size_t i = pc.i, j = pc.j;
+        if (p.fixed[i] && p.fixed[j])
+            continue;
+        const double ex = p.x[j] - p.x[i], ez = p.z[j] - p.z[i];
+        const double dist = std::sqrt(ex * ex + ez * ez);
+        const double depth = p.r[i] + p.r[j] - dist;
+        if (!(depth > 0.0))
+            continue;
+        // The middle of the overlap, on the line of centres.
+        const double t = dist > 0.0 ? (p.r[i] - 0.5 * depth) / dist : 0.0;
+        consider(depth, depth / std::min(p.r[i], p.r[j]), i, j, p.x[i] + t * ex, p.z[i] + t * ez);
     }
     return best;
 }
 
 // The warning for a packing file that does not start at rest, or nothing.
-void warn_start_overlap(const Scenario &s, const ParticleStore &p,
-                        std::vector<std::string> &warnings) {
-    const DeepestOverlap d = deepest_overlap(s, p);
+void warn_start_overlap(const Scenario &s, const World &w, std::vector<std::string> &warnings) {
+    const ParticleStore &p = w.particles;
+    const DeepestOverlap d = deepest_overlap(s, w);
     if (!(d.fraction > start_overlap_warn_fraction))
         return;
     const auto id = [&p](std::size_t k) { return std::to_string(p.id[k]); };
@@ -511,7 +489,7 @@ BuiltWorld build_world(const Scenario &s, const Assembly &uncut, bool force) {
     else if (s.run.dt > 0.8 * limit)
         out.warnings.push_back("run.dt " + fmt(s.run.dt) + " s is within 20 % of " + detail);
     if (s.packing.method == PackingSpec::Method::file)
-        warn_start_overlap(s, w.particles, out.warnings);
+        warn_start_overlap(s, w, out.warnings);
     return out;
 }
 
