@@ -98,6 +98,26 @@ std::vector<TimeSeriesRow> get_rows(ByteReader &r) {
     return out;
 }
 
+// The figures a time-series row and the summary both give, into either (TimeSeriesRow and
+// Summary name them alike).
+template <class Figures>
+void fill_shared_figures(const Scenario &s, const World &w, const BlockStats &st, Figures &f) {
+    const auto &bn = w.bonds();
+    f.kinetic_energy = w.kinetic_energy();
+    f.contacts = w.contact_count();
+    f.runout = runout(w.particles, floor_level(s));
+    f.lost = w.lost_count();
+    f.bonds_intact = bn.bonds().size();
+    f.cracks_tension = bn.tension_breaks();
+    f.cracks_shear = bn.shear_breaks();
+    f.cracks_shear_stretched = bn.shear_stretched_breaks();
+    f.cracks_shear_compressed = bn.shear_compressed_breaks();
+    f.cracks_opened_stretched = bn.tension_breaks() + bn.shear_stretched_breaks();
+    f.blocks = bn.formed() ? st.blocks : 0;
+    f.largest_block_fraction = bn.formed() ? st.largest_fraction : 0.0;
+    f.displaced_fraction = displaced_fraction(w.particles, s.output.displaced_threshold);
+}
+
 BuildProgress stage_progress(const SimulationOptions &opt, std::string_view name) {
     return [&opt, name](double t, double v) {
         if (opt.progress)
@@ -256,36 +276,21 @@ BlockStats Simulation::blocks() const {
 Summary Simulation::summary() const {
     const Impl &m = *impl_;
     const World &w = *m.world;
-    const double level = floor_level(m.s);
-    const SurfaceFit fit = deposit_angle(w.particles, level);
+    const SurfaceFit fit = deposit_angle(w.particles, floor_level(m.s));
     Summary r;
+    fill_shared_figures(m.s, w, blocks(), r);
     r.particles = w.particles.mobile_count();
     r.steps = w.steps();
     r.sim_time = w.time();
     r.wall_seconds = m.wall;
     r.particle_steps_per_second = static_cast<double>(r.particles) *
                                   static_cast<double>(m.steps_run) / std::max(m.wall, 1e-12);
-    r.kinetic_energy = w.kinetic_energy();
-    r.runout = runout(w.particles, level);
     r.deposit_angle_deg = fit.angle_deg;
     r.deposit_x_from = fit.x_from;
     r.deposit_x_to = fit.x_to;
     r.deposit_columns = fit.points;
     r.deposit_height_max = fit.height_max;
-    const BlockStats st = blocks();
-    const auto &bn = w.bonds();
-    r.bonds_formed = bn.formed_count();
-    r.bonds_intact = bn.bonds().size();
-    r.cracks_tension = bn.tension_breaks();
-    r.cracks_shear = bn.shear_breaks();
-    r.cracks_shear_stretched = bn.shear_stretched_breaks();
-    r.cracks_shear_compressed = bn.shear_compressed_breaks();
-    r.cracks_opened_stretched = bn.tension_breaks() + bn.shear_stretched_breaks();
-    r.blocks = bn.formed() ? st.blocks : 0;
-    r.largest_block_fraction = bn.formed() ? st.largest_fraction : 0.0;
-    r.displaced_fraction = displaced_fraction(w.particles, m.s.output.displaced_threshold);
-    r.contacts = w.contact_count();
-    r.lost = w.lost_count();
+    r.bonds_formed = w.bonds().formed_count();
     r.floor = name(m.s.box.floor);
     r.dt = m.s.run.dt;
     r.stability_limit_dt = m.stability_limit;
@@ -377,24 +382,10 @@ void Simulation::record_probes() {
 void Simulation::record_row() {
     Impl &m = *impl_;
     const World &w = *m.world;
-    const auto &bn = w.bonds();
-    const BlockStats st = blocks();
     TimeSeriesRow r;
+    fill_shared_figures(m.s, w, blocks(), r);
     r.time = w.time();
-    r.kinetic_energy = w.kinetic_energy();
-    r.contacts = w.contact_count();
     r.max_speed = w.max_speed();
-    r.runout = runout(w.particles, floor_level(m.s));
-    r.lost = w.lost_count();
-    r.bonds_intact = bn.bonds().size();
-    r.cracks_tension = bn.tension_breaks();
-    r.cracks_shear = bn.shear_breaks();
-    r.blocks = bn.formed() ? st.blocks : 0;
-    r.largest_block_fraction = bn.formed() ? st.largest_fraction : 0.0;
-    r.displaced_fraction = displaced_fraction(w.particles, m.s.output.displaced_threshold);
-    r.cracks_shear_stretched = bn.shear_stretched_breaks();
-    r.cracks_shear_compressed = bn.shear_compressed_breaks();
-    r.cracks_opened_stretched = bn.tension_breaks() + bn.shear_stretched_breaks();
     m.rows.push_back(r);
 }
 
