@@ -5,6 +5,7 @@
 // at the end of the step in which a SIGINT came (Ctrl-C: KeyboardInterrupt at the end of a
 // whole step; advance_to). Nothing here knows the physics; it converts and forwards.
 #include "io/run_files.hpp"
+#include "io/vtp_reader.hpp"
 #include "mdem/mdem.hpp"
 #include "run/run_directory.hpp"
 
@@ -98,14 +99,10 @@ template <class Rec, class T> py::array column(std::span<const Rec> records, T R
     return out;
 }
 
+// A table's column names, from its header line.
 std::vector<std::string> header_names(std::string_view header) {
-    std::vector<std::string> names;
-    for (std::size_t from = 0; from <= header.size();) {
-        const std::size_t comma = std::min(header.find(',', from), header.size());
-        names.emplace_back(header.substr(from, comma - from));
-        from = comma + 1;
-    }
-    return names;
+    const std::vector<std::string_view> fields = split_fields(header);
+    return {fields.begin(), fields.end()};
 }
 
 // The records as a dict of columns, named by `names` in the order of `members`.
