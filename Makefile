@@ -13,7 +13,7 @@ VTK_PYTHON := $(shell dpkg-query -W -f='$${Status}' python3-paraview 2>/dev/null
                 grep -q "install ok installed" || echo python3-vtk9)
 PACKAGES := build-essential cmake git python3 $(VTK_PYTHON) libtomlplusplus-dev libcli11-dev zlib1g-dev \
             nlohmann-json3-dev libgtest-dev libgmock-dev libbenchmark-dev libcairo2-dev ffmpeg \
-            libfftw3-dev \
+            libfftw3-dev libopenmpi-dev openmpi-bin \
             clang-format pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest \
             python3-venv python3-pip python3-setuptools python3-wheel
 FUZZ_PACKAGES := clang libclang-rt-14-dev

@@ -1,6 +1,7 @@
 // The mdem command line: parses options with CLI11 and hands them to the commands.
 #include "mdem/version.hpp"
 #include "newmark_command.hpp"
+#include "parallel/transport.hpp"
 #include "params_command.hpp"
 #include "render_command.hpp"
 #include "run_driver.hpp"
@@ -10,6 +11,8 @@
 #include <iostream>
 
 int main(int argc, char **argv) {
+    // Started by mpirun: the processes' messaging, for `run` (parallel/transport.hpp).
+    const mdem::ProcessGroup processes(argc, argv);
     CLI::App cli{"mdem: Modified Distinct Element Method for the collapse of cliffs, banks and "
                  "slopes.\n"
                  "Disks with frictional contacts, run from a TOML scenario file.\n\n"

@@ -7,6 +7,7 @@
 #include "io/checkpoint.hpp"
 #include "io/number_text.hpp"
 #include "mdem/version.hpp"
+#include "parallel/transport.hpp"
 #include "render/frame.hpp"
 #include "render/renderer.hpp"
 #include "run/run_directory.hpp"
@@ -70,8 +71,14 @@ private:
     std::chrono::steady_clock::time_point last_{};
 };
 
+// Run by mpirun, every process meets the same bad input: rank 0 alone says so.
+bool speaks() {
+    return ProcessGroup::rank() == 0;
+}
+
 int report_error(const std::exception &e) {
-    std::cerr << "mdem: error: " << e.what() << "\n";
+    if (speaks())
+        std::cerr << "mdem: error: " << e.what() << "\n";
     return 2;
 }
 
@@ -82,7 +89,8 @@ int report_failure(const std::exception &e) {
                     dynamic_cast<const fs::filesystem_error *>(&e) != nullptr;
     if (!io)
         return report_error(e);
-    std::cerr << "mdem: error: " << e.what() << "\n";
+    if (speaks())
+        std::cerr << "mdem: error: " << e.what() << "\n";
     return 1;
 }
 
@@ -183,14 +191,17 @@ int prepare_new(const RunOptions &opt, Progress &progress, Prepared &p) {
         p.sim.emplace(std::move(s), so);
         progress.done();
         check_render_window(*p.sim);
-        prepare_run_directory(p.dir, opt.overwrite);
-        write_file_atomic(p.dir / "scenario.toml", resolved_scenario_text(p.sim->scenario()));
+        if (speaks()) { // rank 0 writes the run directory
+            prepare_run_directory(p.dir, opt.overwrite);
+            write_file_atomic(p.dir / "scenario.toml", resolved_scenario_text(p.sim->scenario()));
+        }
     } catch (const std::exception &e) {
         progress.done();
         return report_failure(e);
     }
     for (const auto &warn : p.sim->warnings())
-        std::cerr << "mdem: warning: " << warn << "\n";
+        if (speaks())
+            std::cerr << "mdem: warning: " << warn << "\n";
     return 0;
 }
 
@@ -228,7 +239,7 @@ int run_command(const RunOptions &opt) {
     // A write past a file-size limit must fail as an error, not kill the process.
     std::signal(SIGXFSZ, SIG_IGN);
     set_thread_count(opt.threads);
-    Progress progress(!opt.quiet);
+    Progress progress(!opt.quiet && speaks());
     Prepared p;
     if (const int rc = opt.resume.empty() ? prepare_new(opt, progress, p) : prepare_resume(opt, p))
         return rc;
@@ -238,9 +249,13 @@ int run_command(const RunOptions &opt) {
     const double dt = s.run.dt;
     const std::uint64_t total = sim.total_steps();
     try {
-        RunDirectory dir(p.dir);
+        // Run by mpirun, rank 0 writes the results from the whole state gathered from all.
+        std::optional<RunDirectory> dir;
+        if (speaks())
+            dir.emplace(p.dir);
         try {
-            sim.add_observer(dir); // on resume, takes back its state from the checkpoint
+            if (dir)
+                sim.add_observer(*dir); // on resume, takes back its state from the checkpoint
         } catch (const CheckpointError &e) {
             return report_error(e); // a checkpoint that does not read is bad input
         }
@@ -261,6 +276,10 @@ int run_command(const RunOptions &opt) {
             end = sim.run(control);
         }
         progress.done();
+        if (!speaks())
+            return end == RunEnd::blew_up    ? 3
+                   : end != RunEnd::finished ? (g_signal ? 128 + g_signal : 4)
+                                             : 0;
         if (end == RunEnd::blew_up) {
             std::cerr << "mdem: error: " << sim.blowup()->text() << ". The state is in "
                       << (p.dir / "blowup.vtp").string() << "\n";
@@ -293,6 +312,13 @@ int run_command(const RunOptions &opt) {
     } catch (const std::exception &e) {
         progress.done();
         std::cerr << "mdem: error: " << e.what() << "\n";
+        if (ProcessGroup::size() > 1) {
+            // One process failed: every process goes down with it, the last checkpoint (written
+            // whole, atomically) left as it was.
+            std::cerr << "mdem: error: on rank " << ProcessGroup::rank() << " of "
+                      << ProcessGroup::size() << "; stopping every rank\n";
+            ProcessGroup::abort(1);
+        }
         return 1;
     }
     return 0;

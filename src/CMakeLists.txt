@@ -33,19 +33,39 @@ target_link_libraries(mdem_scenario PUBLIC mdem_core mdem_io tomlplusplus::tomlp
                       PRIVATE mdem_warnings)
 target_include_directories(mdem_scenario PUBLIC ${CMAKE_BINARY_DIR}/generated)
 
+# A world cut among processes (parallel/piece.hpp), on MPI when it is found (Debian's OpenMPI:
+# libopenmpi-dev); without it the program runs as one process. MDEM_MPI=OFF builds without.
+option(MDEM_MPI "Run across processes with MPI (mpirun) when MPI is found" ON)
+if(MDEM_MPI)
+  find_package(MPI COMPONENTS CXX)
+endif()
+set(MDEM_PARALLEL_SOURCES parallel/piece.cpp)
+if(MPI_CXX_FOUND)
+  list(APPEND MDEM_PARALLEL_SOURCES parallel/mpi_transport.cpp)
+else()
+  list(APPEND MDEM_PARALLEL_SOURCES parallel/no_transport.cpp)
+endif()
+add_library(mdem_parallel STATIC ${MDEM_PARALLEL_SOURCES})
+target_link_libraries(mdem_parallel PUBLIC mdem_core PRIVATE mdem_warnings)
+if(MPI_CXX_FOUND)
+  target_link_libraries(mdem_parallel PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(mdem_parallel PUBLIC MDEM_WITH_MPI=1)
+endif()
+set(MDEM_WITH_MPI ${MPI_CXX_FOUND} PARENT_SCOPE)
+
 # The run: a scenario from its packing to its end, its checkpoints and its results directory.
 # The run directory writes its frames on a thread of its own (run/frame_writer.hpp).
 find_package(Threads REQUIRED)
 file(GLOB MDEM_RUN_SOURCES CONFIGURE_DEPENDS run/*.cpp)
 add_library(mdem_run STATIC ${MDEM_RUN_SOURCES})
-target_link_libraries(mdem_run PUBLIC mdem_scenario mdem_render mdem_io mdem_analysis mdem_core
+target_link_libraries(mdem_run PUBLIC mdem_parallel mdem_scenario mdem_render mdem_io mdem_analysis mdem_core
                       PRIVATE nlohmann_json::nlohmann_json Threads::Threads mdem_warnings)
 
 # The library as other projects use it (docs/api.md): one shared libmdem holding every layer,
 # whose interface is the public headers of include/mdem (the standard library only), found
 # with find_package(mdem) after `cmake --install`. The program and the tests link the layers
 # above directly.
-set(MDEM_LAYERS mdem_run mdem_scenario mdem_render mdem_io mdem_analysis mdem_core)
+set(MDEM_LAYERS mdem_run mdem_parallel mdem_scenario mdem_render mdem_io mdem_analysis mdem_core)
 add_library(mdem_shared SHARED library.cpp)
 # Every object of every layer (a whole archive each), then the layers again for what they
 # link in turn (OpenMP, cairo).

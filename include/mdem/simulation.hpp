@@ -202,6 +202,7 @@ public:
 private:
     void start(const Assembly &assembly, const SimulationOptions &opt);
     void schedule();
+    void distribute();
     std::string save_state() const;
     void restore_state(const std::string &bytes, const std::string &source);
     void record_probes();

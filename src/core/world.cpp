@@ -94,6 +94,8 @@ void World::step() {
         prepare_splits();
     }
     forces_and_update(true);
+    if (exchange_)
+        exchange_->update_ghosts(*this);
     ++steps_;
     time_ = static_cast<double>(steps_) * def_.dt; // no accumulated rounding
     if ((steps_ & 63U) == 0)
@@ -184,7 +186,12 @@ void World::forces_and_update(bool test_skin) {
             main = own;
     });
     if (rebuild) {
-        rebuild_neighbours(pass);
+        if (exchange_) {
+            StageTimer t(profiling, profile_.neighbours);
+            exchange_->redistribute(*this);
+        } else {
+            rebuild_neighbours(pass);
+        }
         forces_and_update(false);
         return;
     }
@@ -233,7 +240,13 @@ bool World::skin_moved(const Pass &pass, PassTimes &own) {
     });
     own.tested = seconds_between(t0, pass.now());
 #pragma omp barrier
-    return nlist_.moved(particles);
+    if (!exchange_)
+        return nlist_.moved(particles);
+    // Every piece's answer, asked by the main thread alone (MPI_THREAD_FUNNELED).
+    if (thread_index() == 0)
+        any_moved_ = exchange_->any_moved(nlist_.moved(particles));
+#pragma omp barrier
+    return any_moved_;
 }
 
 // The contacts' and bonds' slots of the pairs and bonds of the disks [a, b), on the thread
@@ -328,6 +341,24 @@ void World::rebuild_neighbours(const Pass &pass) {
     // The padded lists only where sum_pair_forces reads them (no bonds, no viscosity).
     nlist_.set_padded(!pass.bonded && def_.viscosity == 0.0);
     nlist_.rebuild(particles, &split_pairs_);
+}
+
+void World::rebuild_list() {
+    prepare_splits(); // for the disks there are now
+    nlist_.set_padded(!bonds_.formed() && def_.viscosity == 0.0);
+    nlist_.rebuild(particles, &split_pairs_);
+}
+
+void World::take_clock(const World &from) {
+    time_ = from.time_;
+    steps_ = from.steps_;
+    base_u_ = from.base_u_;
+    base_v_ = from.base_v_;
+    base_a_ = from.base_a_;
+    base_uz_ = from.base_uz_;
+    base_vz_ = from.base_vz_;
+    base_az_ = from.base_az_;
+    wall_on_ = from.wall_on_;
 }
 
 // After a completed pass: the main thread's times into the profile, the splits rebalanced,

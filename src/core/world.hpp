@@ -130,6 +130,26 @@ struct WorldStateView {
     bool bonds_breakable;
 };
 
+// The hooks by which a world that is one piece of a domain cut among processes (ranks) meets
+// the other pieces (parallel/piece.hpp). Its disks are the piece's own and copies (ghosts) of
+// the others' near its edges, stored in the order of the whole world's; the step computes
+// every pair and bond it holds and moves every disk, and the ghosts are then given their
+// owners' new state. The neighbour list's skin test and its rebuilds are the whole domain's.
+class World;
+
+class PieceExchange {
+public:
+    virtual ~PieceExchange() = default;
+    // Whether a disk of any piece has moved past half the skin (`here`: one of this
+    // piece's): the same answer on every rank.
+    virtual bool any_moved(bool here) = 0;
+    // In place of the neighbour list's rebuild: the disks, their histories and bonds dealt
+    // anew among the pieces (World::restore) and the list found again (rebuild_list).
+    virtual void redistribute(World &w) = 0;
+    // After the update: the ghosts given their owners' state at t + dt.
+    virtual void update_ghosts(World &w) = 0;
+};
+
 // Why a world's state cannot go on.
 struct Blowup {
     std::size_t disk; // storage index
@@ -201,6 +221,16 @@ public:
 
     bool profiling = false;
     const StageProfile &profile() const { return profile_; }
+
+    // Makes this world one piece of a decomposed domain (nullptr: the whole domain again).
+    void attach(PieceExchange *exchange) { exchange_ = exchange; }
+    // The neighbour list found anew for the disks as they are, with the pairs' histories
+    // carried over from the list as it stands (a piece's redistribution calls it after
+    // restore).
+    void rebuild_list();
+    // The clock and the base's place and motion of another world at the same step (a world
+    // that holds the whole domain, gathered from its pieces).
+    void take_clock(const World &from);
     // The chunks of disks a thread took from another's range (core/chunk_queue.hpp), summed
     // over the steps: a measure of how unevenly the threads ran.
     std::uint64_t stolen_chunks() const { return stolen_chunks_; }
@@ -296,6 +326,8 @@ private:
     // and the update.
     ChunkQueue pair_queue_, bond_queue_, disk_queue_;
     std::uint64_t stolen_chunks_ = 0;
+    PieceExchange *exchange_ = nullptr;
+    bool any_moved_ = false; // the skin test's answer over every piece
 };
 
 // Stability of the explicit scheme for a disk: the largest dt for which semi-implicit Euler

@@ -152,6 +152,11 @@ BuildProgress stage_progress(const SimulationOptions &opt, std::string_view name
 Simulation::Impl::Impl() = default;
 Simulation::Impl::~Impl() = default;
 
+void Simulation::Impl::sync() {
+    if (piece)
+        piece->gather(*world, cracks);
+}
+
 Simulation::Simulation(Scenario s, const SimulationOptions &opt) : impl_(std::make_unique<Impl>()) {
     impl_->s = std::move(s);
     std::vector<std::string> packing_warnings;
@@ -184,6 +189,15 @@ void Simulation::start(const Assembly &assembly, const SimulationOptions &opt) {
     schedule();
     if (m.row_every)
         record_row(); // the row of t = 0
+    distribute();
+}
+
+// Run by mpirun on more than one process: every process holds the whole world (built or
+// restored alike) and takes its piece of it.
+void Simulation::distribute() {
+    Impl &m = *impl_;
+    if (Transport *t = process_transport())
+        m.piece = std::make_unique<Piece>(*m.world, *t);
 }
 
 Simulation::Simulation(const ResumeFrom &from) : impl_(std::make_unique<Impl>()) {
@@ -208,6 +222,7 @@ Simulation::Simulation(const ResumeFrom &from) : impl_(std::make_unique<Impl>())
         throw ScenarioError(from.checkpoint.string() + ": its probes do not match " +
                             from.scenario_toml.string());
     schedule();
+    distribute();
 }
 
 Simulation Simulation::resume(const fs::path &scenario_toml, const fs::path &checkpoint) {
@@ -417,12 +432,22 @@ void Simulation::record_row() {
 void Simulation::one_step() {
     Impl &m = *impl_;
     World &w = *m.world;
-    w.step();
-    m.cracks.insert(m.cracks.end(), w.step_events().begin(), w.step_events().end());
+    if (m.piece) {
+        m.piece->step();
+        if (m.probes.empty())
+            w.take_clock(m.piece->world());
+        else
+            m.piece->gather_disks(m.probes, w);
+    } else {
+        w.step();
+        m.cracks.insert(m.cracks.end(), w.step_events().begin(), w.step_events().end());
+    }
     record_probes();
     const std::uint64_t k = w.steps();
     const bool frame = m.frame_every && k % m.frame_every == 0;
     const bool row = m.row_every && k % m.row_every == 0;
+    if (frame || row)
+        m.sync();
     if (row)
         record_row();
     if (frame || row)
@@ -433,6 +458,15 @@ void Simulation::one_step() {
 bool Simulation::check_blowup() {
     Impl &m = *impl_;
     const World &w = *m.world;
+    if (m.piece) {
+        if (!m.piece->any_blowup())
+            return false;
+        m.sync(); // the whole state, on rank 0, where the report is made
+        if (!m.root()) {
+            m.blowup = BlowupReport{w.steps(), w.time(), 0, "blown up", "on another rank"};
+            return true;
+        }
+    }
     const auto b = w.find_blowup();
     if (!b)
         return false;
@@ -478,6 +512,9 @@ bool Simulation::stop_requested() const {
 
 // The checkpoint of `control` if it names one, and that of each run directory of write_run.
 void Simulation::write_checkpoints(const RunControl *control) const {
+    impl_->sync();
+    if (!impl_->root())
+        return;
     if (control && !control->checkpoint.empty())
         checkpoint(control->checkpoint);
     for (const auto &d : impl_->run_dirs)
@@ -541,7 +578,10 @@ RunEnd Simulation::advance(std::uint64_t target, const RunControl *control) {
         }
         if (ckpt_every && k % ckpt_every == 0)
             write_checkpoints(control);
-        if (m.stop.exchange(false, std::memory_order_relaxed))
+        // Cut among processes, every process stops at the same step (asked every 16 steps).
+        if (!m.piece ? m.stop.exchange(false, std::memory_order_relaxed)
+                     : k % 16 == 0 && m.piece->transport().any(
+                                          m.stop.exchange(false, std::memory_order_relaxed)))
             return returned(RunEnd::stop_requested);
         if (control && k == control->stop_at_step)
             return returned(RunEnd::stop_at);

@@ -6,6 +6,7 @@
 #include "mdem/simulation.hpp"
 
 #include "core/world.hpp"
+#include "parallel/piece.hpp"
 
 #include <atomic>
 #include <memory>
@@ -18,6 +19,9 @@ class RunDirectory;
 struct Simulation::Impl {
     Scenario s;
     std::optional<World> world;
+    // Run by mpirun on more than one process: this process's piece of the world, which the
+    // steps advance; `world` then holds the whole state on rank 0 as last gathered (sync).
+    std::unique_ptr<Piece> piece;
     double stability_limit = 0.0;
     StabiliseReport stabilised;
     std::vector<std::string> warnings;
@@ -39,6 +43,9 @@ struct Simulation::Impl {
 
     Impl();
     ~Impl();
+    // The whole state gathered into `world` (on rank 0) when the run is cut among processes.
+    void sync();
+    bool root() const { return !piece || piece->transport().rank() == 0; }
 };
 
 struct Simulation::Access {

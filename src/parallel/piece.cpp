@@ -1,0 +1,688 @@
+// Piece (parallel/piece.hpp): the deal of the disks among the ranks, the ghosts' updates and
+// the gathers of the whole state.
+#include "parallel/piece.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <numeric>
+#include <stdexcept>
+#include <string>
+
+namespace mdem {
+
+namespace {
+
+constexpr std::size_t npos = ~std::size_t{0};
+
+// One disk as it travels between ranks: every per-disk field of a WorldState.
+struct DiskRecord {
+    std::uint64_t global;
+    std::int64_t id;
+    double x, z, vx, vz, theta, omega, fx, fz, torque, r, m, inv_m, inv_i, x0, z0, x_ref, z_ref;
+    std::array<double, wall_count> wall_s, wall_m;
+    double theta_ref;
+    std::uint8_t fixed, active, driven, material;
+};
+struct PairRecord {
+    std::uint64_t gi, gj;
+    double s, rolling;
+};
+struct BondRecord {
+    std::uint64_t gi, gj;
+    double dx, dz, dlen;
+};
+struct EventRecord {
+    std::uint64_t step, gi, gj;
+    CrackEvent event;
+};
+// The state the ghosts' updates carry, and a probe's gather.
+constexpr std::size_t ghost_fields = 6; // x, z, vx, vz, theta, omega
+struct ProbeRecord {
+    std::uint64_t global;
+    double x, z, vx, vz, theta, omega, fx, fz, torque, inv_m;
+    std::uint8_t active, fixed;
+};
+
+template <class T> void put(Bytes &b, const T &v) {
+    const std::size_t n = b.size();
+    b.resize(n + sizeof v);
+    std::memcpy(b.data() + n, &v, sizeof v);
+}
+template <class T> void put_all(Bytes &b, const std::vector<T> &v) {
+    put<std::uint64_t>(b, v.size());
+    const std::size_t n = b.size();
+    b.resize(n + v.size() * sizeof(T));
+    if (!v.empty())
+        std::memcpy(b.data() + n, v.data(), v.size() * sizeof(T));
+}
+
+// Reads what put and put_all wrote, in order; a message shorter than it says is a fault of
+// the program, not of input.
+class Reader {
+public:
+    explicit Reader(const Bytes &b) : b_(b) {}
+    template <class T> T get() {
+        T v;
+        take(&v, sizeof v);
+        return v;
+    }
+    template <class T> void get_all(std::vector<T> &into) {
+        const auto n = static_cast<std::size_t>(get<std::uint64_t>());
+        const std::size_t at = into.size();
+        into.resize(at + n);
+        take(into.data() + at, n * sizeof(T));
+    }
+
+private:
+    void take(void *to, std::size_t n) {
+        if (n > b_.size() - at_)
+            throw std::logic_error("parallel: a message shorter than its contents");
+        if (n != 0)
+            std::memcpy(to, b_.data() + at_, n);
+        at_ += n;
+    }
+    const Bytes &b_;
+    std::size_t at_ = 0;
+};
+
+template <class R> bool by_pair(const R &a, const R &b) {
+    return a.gi < b.gi || (a.gi == b.gi && a.gj < b.gj);
+}
+
+// How far beyond its slab a piece holds the others' disks: any pair the neighbour list can
+// hold (r_i + r_j + skin, with a skin's worth of motion since the list was found) and any
+// bond that can form (eq. 1, dcr1 (r_i + r_j), the disks then within half a skin of where
+// they were when the disks were last dealt). Bonds formed are followed by their partners.
+double ghost_reach(const World &w) {
+    const auto &p = w.particles;
+    double rmax = 0.0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+        rmax = std::max(rmax, p.r[i]);
+    double dcr1 = w.def().bond_law.dcr1;
+    for (const BondLaw &b : w.def().materials.bond)
+        dcr1 = std::max(dcr1, b.dcr1);
+    return std::max(1.0, dcr1) * 2.0 * rmax + 2.0 * w.def().skin;
+}
+
+} // namespace
+
+// A world's state to deal the disks from, with each disk's storage index in the whole world
+// and whether the dealing rank owns it (sends it and its pairs and bonds).
+struct Piece::Source {
+    WorldStateView state;
+    std::span<const std::uint64_t> global;
+    std::span<const std::uint8_t> own;
+};
+
+Piece::Piece(const World &whole, Transport &transport) : t_(transport), local_(whole.def()) {
+    const auto &p = whole.particles;
+    whole_n_ = p.size();
+    reach_ = ghost_reach(whole);
+    ids_.resize(whole_n_);
+    for (std::size_t k = 0; k < whole_n_; ++k)
+        ids_[k] = {p.id[k], k};
+    std::sort(ids_.begin(), ids_.end());
+    bonds_formed_ = whole.bonds().formed();
+    formed_ = whole.bonds().formed_count();
+    const auto &b = whole.bonds().break_counts();
+    breaks_ = {b[0], b[1], b[2]};
+    local_.hold_schedule = whole.hold_schedule;
+    local_.profiling = whole.profiling;
+    // Every rank deals from the whole world, all of it its own, to itself alone.
+    std::vector<std::uint64_t> global(whole_n_);
+    std::iota(global.begin(), global.end(), std::uint64_t{0});
+    const std::vector<std::uint8_t> all(whole_n_, 1);
+    deal(Source{whole.state(), global, all}, false);
+    local_.take_clock(whole);
+    local_.attach(this);
+    if (std::getenv("MDEM_PIECE_DEBUG"))
+        std::fprintf(stderr, "rank %d: %zu own, %zu ghosts, cut %g\n", t_.rank(), own_n_,
+                     ghost_count(), cuts_.empty() ? 0.0 : cuts_[0]);
+}
+
+Piece::~Piece() {
+    local_.attach(nullptr);
+}
+
+int Piece::owner_of(double x) const {
+    return static_cast<int>(std::upper_bound(cuts_.begin(), cuts_.end(), x) - cuts_.begin());
+}
+
+std::size_t Piece::local_of(std::uint64_t global) const {
+    const auto it = std::lower_bound(global_.begin(), global_.end(), global);
+    return it != global_.end() && *it == global ? static_cast<std::size_t>(it - global_.begin())
+                                                : npos;
+}
+
+std::uint64_t Piece::global_of_id(std::int64_t id) const {
+    const auto it = std::lower_bound(ids_.begin(), ids_.end(), std::pair{id, std::uint64_t{0}});
+    if (it == ids_.end() || it->first != id)
+        throw std::logic_error("parallel: a crack event names a disk of no id");
+    return it->second;
+}
+
+// The cuts that give each slab an equal share of the active disks: a histogram of their x
+// (over every rank's own disks when collective), cut where its running count passes each
+// share. The bins are a 4096th of the domain's width: the slabs differ by a bin's disks.
+std::vector<double> Piece::balanced_cuts(std::span<const double> x,
+                                         std::span<const std::uint8_t> own,
+                                         std::span<const std::uint8_t> active, bool collective) {
+    constexpr std::size_t bins = 4096;
+    const int ranks = t_.size();
+    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+    for (std::size_t k = 0; k < x.size(); ++k)
+        if (own[k] && active[k] && std::isfinite(x[k])) {
+            lo = std::min(lo, x[k]);
+            hi = std::max(hi, x[k]);
+        }
+    if (collective) {
+        lo = t_.min(lo);
+        hi = t_.max(hi);
+    }
+    if (!(lo < hi)) // one position or none: every cut there
+        return std::vector<double>(static_cast<std::size_t>(ranks - 1),
+                                   std::isfinite(lo) ? lo : 0.0);
+    const double width = (hi - lo) / static_cast<double>(bins);
+    std::vector<std::uint64_t> count(bins, 0);
+    for (std::size_t k = 0; k < x.size(); ++k)
+        if (own[k] && active[k] && std::isfinite(x[k]))
+            ++count[std::min(bins - 1, static_cast<std::size_t>((x[k] - lo) / width))];
+    if (collective)
+        t_.sum(count);
+    const std::uint64_t total = std::accumulate(count.begin(), count.end(), std::uint64_t{0});
+    std::vector<double> cuts;
+    std::uint64_t running = 0;
+    std::size_t b = 0;
+    for (int k = 1; k < ranks; ++k) {
+        const std::uint64_t share =
+            total * static_cast<std::uint64_t>(k) / static_cast<std::uint64_t>(ranks);
+        while (b < bins && running + count[b] <= share)
+            running += count[b++];
+        cuts.push_back(lo + width * static_cast<double>(b));
+    }
+    return cuts;
+}
+
+// The disks dealt from `src`: new cuts; each own disk sent to the rank whose slab holds it,
+// to every rank within reach of its slab, and to the ranks of its bond partners; each pair
+// and bond sent with its first disk (to every rank that gets that disk; a rank keeps those
+// whose two disks it holds). Without `exchange` (every rank holding the whole world), each
+// rank takes its own piece alone and nothing is sent. Then this rank's world restored from
+// what it got, in the whole world's order, and the ghosts' plan made.
+void Piece::deal(const Source &src, bool exchange) {
+    const WorldStateView &s = src.state;
+    const auto &p = s.particles;
+    const std::size_t n = p.size();
+    const int ranks = t_.size(), me = t_.rank();
+    cuts_ = balanced_cuts(p.x, src.own, p.active, exchange);
+    // Each own disk's ranks: a run [first, last] by distance, and those of its bond partners.
+    std::vector<int> first(n, 0), last(n, -1);
+    for (std::size_t k = 0; k < n; ++k)
+        if (src.own[k]) {
+            first[k] = owner_of(p.x[k] - reach_);
+            last[k] = owner_of(p.x[k] + reach_);
+        }
+    std::vector<std::pair<std::uint32_t, int>> extra; // (disk, rank)
+    for (const Bond &b : s.bonds) {
+        const int oi = owner_of(p.x[b.i]), oj = owner_of(p.x[b.j]);
+        if (src.own[b.i] && (oj < first[b.i] || oj > last[b.i]))
+            extra.emplace_back(b.i, oj);
+        if (src.own[b.j] && (oi < first[b.j] || oi > last[b.j]))
+            extra.emplace_back(b.j, oi);
+    }
+    std::sort(extra.begin(), extra.end());
+    extra.erase(std::unique(extra.begin(), extra.end()), extra.end());
+    // Calls f(rank) for each rank disk k goes to (only this one without `exchange`).
+    const auto each_rank = [&](std::size_t k, auto &&f) {
+        if (!src.own[k])
+            return;
+        for (int r = first[k]; r <= last[k]; ++r)
+            if (exchange || r == me)
+                f(r);
+        auto it = std::lower_bound(extra.begin(), extra.end(),
+                                   std::pair{static_cast<std::uint32_t>(k), 0});
+        for (; it != extra.end() && it->first == k; ++it)
+            if (exchange || it->second == me)
+                f(it->second);
+    };
+    const bool rolling = !s.pair_rolling.empty();
+    const bool walls_rolling = !s.wall_rolling[0].empty();
+    const bool theta_ref = s.bonds_formed && s.bond_theta_ref.size() == n;
+    std::vector<std::vector<DiskRecord>> disks(static_cast<std::size_t>(ranks));
+    std::vector<std::vector<PairRecord>> pairs(static_cast<std::size_t>(ranks));
+    std::vector<std::vector<BondRecord>> bonds(static_cast<std::size_t>(ranks));
+    for (std::size_t k = 0; k < n; ++k)
+        each_rank(k, [&](int r) {
+            DiskRecord d{};
+            d.global = src.global[k];
+            d.id = p.id[k];
+            d.x = p.x[k], d.z = p.z[k], d.vx = p.vx[k], d.vz = p.vz[k];
+            d.theta = p.theta[k], d.omega = p.omega[k];
+            d.fx = p.fx[k], d.fz = p.fz[k], d.torque = p.torque[k];
+            d.r = p.r[k], d.m = p.m[k], d.inv_m = p.inv_m[k], d.inv_i = p.inv_i[k];
+            d.x0 = p.x0[k], d.z0 = p.z0[k];
+            d.x_ref = k < s.x_ref.size() ? s.x_ref[k] : p.x[k];
+            d.z_ref = k < s.z_ref.size() ? s.z_ref[k] : p.z[k];
+            for (std::size_t w = 0; w < wall_count; ++w) {
+                d.wall_s[w] = k < s.wall_s[w].size() ? s.wall_s[w][k] : 0.0;
+                d.wall_m[w] = walls_rolling ? s.wall_rolling[w][k] : 0.0;
+            }
+            d.theta_ref = theta_ref ? s.bond_theta_ref[k] : 0.0;
+            d.fixed = p.fixed[k], d.active = p.active[k], d.driven = p.driven[k];
+            d.material = p.material[k];
+            disks[static_cast<std::size_t>(r)].push_back(d);
+        });
+    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+        const PairContact &pc = s.pairs[k];
+        const PairRecord rec{src.global[pc.i], src.global[pc.j], pc.s,
+                             rolling ? s.pair_rolling[k] : 0.0};
+        each_rank(pc.i, [&](int r) { pairs[static_cast<std::size_t>(r)].push_back(rec); });
+    }
+    for (const Bond &b : s.bonds) {
+        const BondRecord rec{src.global[b.i], src.global[b.j], b.dx, b.dz, b.dlen};
+        each_rank(b.i, [&](int r) { bonds[static_cast<std::size_t>(r)].push_back(rec); });
+    }
+    // The state every rank shares.
+    WorldState st;
+    st.wall_on = s.wall_on;
+    st.time = s.time;
+    st.steps = s.steps;
+    st.bonds_formed = s.bonds_formed;
+    st.bonds_breakable = s.bonds_breakable;
+    // What this rank gets.
+    std::vector<DiskRecord> got_disks;
+    std::vector<PairRecord> got_pairs;
+    std::vector<BondRecord> got_bonds;
+    if (exchange) {
+        std::vector<Bytes> to(static_cast<std::size_t>(ranks));
+        for (std::size_t r = 0; r < to.size(); ++r) {
+            put_all(to[r], disks[r]);
+            put_all(to[r], pairs[r]);
+            put_all(to[r], bonds[r]);
+            if (static_cast<int>(r) != me)
+                traffic_.deal_bytes += to[r].size();
+        }
+        disks.clear();
+        pairs.clear();
+        bonds.clear();
+        ++traffic_.deals;
+        const std::vector<Bytes> from = t_.all_to_all(std::move(to));
+        for (const Bytes &b : from) {
+            Reader in(b);
+            in.get_all(got_disks);
+            in.get_all(got_pairs);
+            in.get_all(got_bonds);
+        }
+    } else {
+        const auto r = static_cast<std::size_t>(me);
+        got_disks = std::move(disks[r]);
+        got_pairs = std::move(pairs[r]);
+        got_bonds = std::move(bonds[r]);
+    }
+    std::sort(got_disks.begin(), got_disks.end(),
+              [](const DiskRecord &a, const DiskRecord &b) { return a.global < b.global; });
+    // The local world, in the whole world's order.
+    const std::size_t m = got_disks.size();
+    ParticleStore &q = st.particles;
+    for (auto *a : {&q.x, &q.z, &q.vx, &q.vz, &q.theta, &q.omega, &q.fx, &q.fz, &q.torque, &q.r,
+                    &q.m, &q.inv_m, &q.inv_i, &q.x0, &q.z0})
+        a->resize(m);
+    q.id.resize(m);
+    for (auto *a : {&q.fixed, &q.active, &q.driven, &q.material})
+        a->resize(m);
+    st.x_ref.resize(m);
+    st.z_ref.resize(m);
+    for (std::size_t w = 0; w < wall_count; ++w) {
+        st.wall_s[w].resize(m);
+        st.wall_rolling[w].resize(walls_rolling ? m : 0);
+    }
+    if (theta_ref)
+        st.bond_theta_ref.resize(m);
+    global_.resize(m);
+    own_.resize(m);
+    own_n_ = 0;
+    for (std::size_t k = 0; k < m; ++k) {
+        const DiskRecord &d = got_disks[k];
+        global_[k] = d.global;
+        q.id[k] = d.id;
+        q.x[k] = d.x, q.z[k] = d.z, q.vx[k] = d.vx, q.vz[k] = d.vz;
+        q.theta[k] = d.theta, q.omega[k] = d.omega;
+        q.fx[k] = d.fx, q.fz[k] = d.fz, q.torque[k] = d.torque;
+        q.r[k] = d.r, q.m[k] = d.m, q.inv_m[k] = d.inv_m, q.inv_i[k] = d.inv_i;
+        q.x0[k] = d.x0, q.z0[k] = d.z0;
+        q.fixed[k] = d.fixed, q.active[k] = d.active, q.driven[k] = d.driven;
+        q.material[k] = d.material;
+        st.x_ref[k] = d.x_ref;
+        st.z_ref[k] = d.z_ref;
+        for (std::size_t w = 0; w < wall_count; ++w) {
+            st.wall_s[w][k] = d.wall_s[w];
+            if (walls_rolling)
+                st.wall_rolling[w][k] = d.wall_m[w];
+        }
+        if (theta_ref)
+            st.bond_theta_ref[k] = d.theta_ref;
+        own_[k] = owner_of(d.x) == me ? 1 : 0;
+        own_n_ += own_[k];
+        st.lost += d.active ? 0U : 1U;
+    }
+    got_disks.clear();
+    got_disks.shrink_to_fit();
+    // The pairs and bonds whose two disks this rank holds, in the whole world's order.
+    std::sort(got_pairs.begin(), got_pairs.end(), by_pair<PairRecord>);
+    for (const PairRecord &pr : got_pairs) {
+        const std::size_t i = local_of(pr.gi), j = local_of(pr.gj);
+        if (i == npos || j == npos)
+            continue;
+        st.pairs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), pr.s});
+        if (rolling)
+            st.pair_rolling.push_back(pr.rolling);
+    }
+    std::sort(got_bonds.begin(), got_bonds.end(), by_pair<BondRecord>);
+    for (const BondRecord &br : got_bonds) {
+        const std::size_t i = local_of(br.gi), j = local_of(br.gj);
+        if (i != npos && j != npos)
+            st.bonds.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), br.dx,
+                                br.dz, br.dlen});
+    }
+    st.bonds_formed_count = st.bonds.size();
+    local_.restore(std::move(st));
+    if (exchange)
+        local_.rebuild_list();
+    plan_ghosts();
+}
+
+// Each ghost asks its owner (the rank whose slab holds it) for its updates; the owners learn
+// who holds their disks.
+void Piece::plan_ghosts() {
+    const auto ranks = static_cast<std::size_t>(t_.size());
+    const auto &p = local_.particles;
+    std::vector<std::vector<std::uint64_t>> wanted(ranks);
+    recv_.clear();
+    std::vector<std::vector<std::uint32_t>> from(ranks);
+    for (std::size_t k = 0; k < p.size(); ++k)
+        if (!own_[k]) {
+            const auto r = static_cast<std::size_t>(owner_of(p.x[k]));
+            wanted[r].push_back(global_[k]);
+            from[r].push_back(static_cast<std::uint32_t>(k));
+        }
+    std::vector<Bytes> to(ranks);
+    for (std::size_t r = 0; r < ranks; ++r) {
+        put_all(to[r], wanted[r]);
+        if (!from[r].empty())
+            recv_.push_back({static_cast<int>(r), std::move(from[r]), {}});
+    }
+    const std::vector<Bytes> asked = t_.all_to_all(std::move(to));
+    send_.clear();
+    for (std::size_t r = 0; r < ranks; ++r) {
+        std::vector<std::uint64_t> globals;
+        Reader(asked[r]).get_all(globals);
+        if (globals.empty())
+            continue;
+        Link l{static_cast<int>(r), {}, {}};
+        for (const std::uint64_t g : globals) {
+            const std::size_t k = local_of(g);
+            if (k == npos || !own_[k])
+                throw std::logic_error("parallel: a ghost asked of a rank that does not own it");
+            l.disks.push_back(static_cast<std::uint32_t>(k));
+        }
+        send_.push_back(std::move(l));
+    }
+    for (std::vector<Link> *links : {&send_, &recv_})
+        for (Link &link : *links)
+            link.buffer.resize(ghost_fields * link.disks.size());
+}
+
+bool Piece::any_moved(bool here) {
+    ++traffic_.collectives;
+    return t_.any(here);
+}
+
+void Piece::redistribute(World &w) {
+    deal(Source{w.state(), global_, own_}, true);
+}
+
+void Piece::update_ghosts(World &w) {
+    auto &p = w.particles;
+    std::vector<Transport::Outgoing> out;
+    std::vector<Transport::Incoming> in;
+    for (Link &l : send_) {
+        double *b = l.buffer.data();
+        for (const std::uint32_t k : l.disks) {
+            *b++ = p.x[k], *b++ = p.z[k], *b++ = p.vx[k], *b++ = p.vz[k];
+            *b++ = p.theta[k], *b++ = p.omega[k];
+        }
+        out.push_back({l.rank, l.buffer.data(), l.buffer.size()});
+        traffic_.ghost_bytes += l.buffer.size() * sizeof(double);
+        ++traffic_.ghost_messages;
+    }
+    for (Link &l : recv_)
+        in.push_back({l.rank, l.buffer.data(), l.buffer.size()});
+    t_.exchange(out, in);
+    for (const Link &l : recv_) {
+        const double *b = l.buffer.data();
+        for (const std::uint32_t k : l.disks) {
+            p.x[k] = *b++, p.z[k] = *b++, p.vx[k] = *b++, p.vz[k] = *b++;
+            p.theta[k] = *b++, p.omega[k] = *b++;
+        }
+    }
+}
+
+void Piece::step() {
+    local_.step();
+    ++traffic_.steps;
+    // Bonds formed in this step (the schedule's bonds.form_at): the whole world's count is
+    // that of every rank's own bonds, those already broken in the step among them.
+    if (!bonds_formed_ && local_.bonds().formed()) {
+        bonds_formed_ = true;
+        std::uint64_t own = 0;
+        for (const Bond &b : local_.bonds().bonds())
+            own += own_[b.i];
+        for (const CrackEvent &e : local_.step_events()) {
+            const std::uint64_t g = std::min(global_of_id(e.id_i), global_of_id(e.id_j));
+            own += own_[local_of(g)];
+        }
+        std::array<std::uint64_t, 1> total{own};
+        t_.sum(total);
+        formed_ = total[0];
+        breaks_ = {};
+        breaks_here_ = {};
+    }
+    take_events();
+}
+
+// The breaks of this step whose bond's first disk is this piece's (each bond broken is so
+// on each rank that holds it, and reported by one).
+void Piece::take_events() {
+    for (const CrackEvent &e : local_.step_events()) {
+        const std::uint64_t a = global_of_id(e.id_i), b = global_of_id(e.id_j);
+        const std::uint64_t gi = std::min(a, b), gj = std::max(a, b);
+        const std::size_t k = local_of(gi);
+        if (k == npos || !own_[k])
+            continue;
+        pending_.push_back({local_.steps(), gi, gj, e});
+        ++breaks_here_[static_cast<std::size_t>(e.mode) - 1];
+    }
+}
+
+double Piece::max_speed() {
+    return t_.max(local_.max_speed());
+}
+
+bool Piece::any_blowup() {
+    return t_.any(local_.find_blowup().has_value());
+}
+
+void Piece::gather(World &whole, std::vector<CrackEvent> &cracks) {
+    const WorldStateView s = local_.state();
+    const auto &p = s.particles;
+    const bool rolling = !s.pair_rolling.empty();
+    const bool walls_rolling = !s.wall_rolling[0].empty();
+    const bool theta_ref = s.bonds_formed && s.bond_theta_ref.size() == p.size();
+    std::vector<DiskRecord> disks;
+    disks.reserve(own_n_);
+    for (std::size_t k = 0; k < p.size(); ++k) {
+        if (!own_[k])
+            continue;
+        DiskRecord d{};
+        d.global = global_[k];
+        d.id = p.id[k];
+        d.x = p.x[k], d.z = p.z[k], d.vx = p.vx[k], d.vz = p.vz[k];
+        d.theta = p.theta[k], d.omega = p.omega[k];
+        d.fx = p.fx[k], d.fz = p.fz[k], d.torque = p.torque[k];
+        d.r = p.r[k], d.m = p.m[k], d.inv_m = p.inv_m[k], d.inv_i = p.inv_i[k];
+        d.x0 = p.x0[k], d.z0 = p.z0[k];
+        d.x_ref = s.x_ref[k], d.z_ref = s.z_ref[k];
+        for (std::size_t w = 0; w < wall_count; ++w) {
+            d.wall_s[w] = s.wall_s[w][k];
+            d.wall_m[w] = walls_rolling ? s.wall_rolling[w][k] : 0.0;
+        }
+        d.theta_ref = theta_ref ? s.bond_theta_ref[k] : 0.0;
+        d.fixed = p.fixed[k], d.active = p.active[k], d.driven = p.driven[k];
+        d.material = p.material[k];
+        disks.push_back(d);
+    }
+    std::vector<PairRecord> pairs;
+    for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+        const PairContact &pc = s.pairs[k];
+        if (own_[pc.i])
+            pairs.push_back(
+                {global_[pc.i], global_[pc.j], pc.s, rolling ? s.pair_rolling[k] : 0.0});
+    }
+    std::vector<BondRecord> bonds;
+    for (const Bond &b : s.bonds)
+        if (own_[b.i])
+            bonds.push_back({global_[b.i], global_[b.j], b.dx, b.dz, b.dlen});
+    std::vector<EventRecord> events;
+    for (const Pending &e : pending_)
+        events.push_back({e.step, e.gi, e.gj, e.event});
+    pending_.clear();
+    t_.sum(breaks_here_);
+    for (std::size_t k = 0; k < breaks_.size(); ++k)
+        breaks_[k] += breaks_here_[k];
+    breaks_here_ = {};
+    Bytes mine;
+    put_all(mine, disks);
+    put_all(mine, pairs);
+    put_all(mine, bonds);
+    put_all(mine, events);
+    disks.clear();
+    disks.shrink_to_fit();
+    const std::vector<Bytes> all = t_.gather(std::move(mine));
+    if (t_.rank() != 0)
+        return;
+    std::vector<PairRecord> got_pairs;
+    std::vector<BondRecord> got_bonds;
+    std::vector<EventRecord> got_events;
+    WorldState st;
+    ParticleStore &q = st.particles;
+    const std::size_t n = whole_n_;
+    for (auto *a : {&q.x, &q.z, &q.vx, &q.vz, &q.theta, &q.omega, &q.fx, &q.fz, &q.torque, &q.r,
+                    &q.m, &q.inv_m, &q.inv_i, &q.x0, &q.z0})
+        a->resize(n);
+    q.id.resize(n);
+    for (auto *a : {&q.fixed, &q.active, &q.driven, &q.material})
+        a->resize(n);
+    st.x_ref.resize(n);
+    st.z_ref.resize(n);
+    for (std::size_t w = 0; w < wall_count; ++w) {
+        st.wall_s[w].resize(n);
+        st.wall_rolling[w].resize(walls_rolling ? n : 0);
+    }
+    if (theta_ref)
+        st.bond_theta_ref.resize(n);
+    std::size_t placed = 0;
+    for (const Bytes &b : all) {
+        Reader in(b);
+        std::vector<DiskRecord> ds;
+        in.get_all(ds);
+        for (const DiskRecord &d : ds) {
+            const auto k = static_cast<std::size_t>(d.global);
+            if (k >= n)
+                throw std::logic_error("parallel: a disk beyond the whole world");
+            q.id[k] = d.id;
+            q.x[k] = d.x, q.z[k] = d.z, q.vx[k] = d.vx, q.vz[k] = d.vz;
+            q.theta[k] = d.theta, q.omega[k] = d.omega;
+            q.fx[k] = d.fx, q.fz[k] = d.fz, q.torque[k] = d.torque;
+            q.r[k] = d.r, q.m[k] = d.m, q.inv_m[k] = d.inv_m, q.inv_i[k] = d.inv_i;
+            q.x0[k] = d.x0, q.z0[k] = d.z0;
+            q.fixed[k] = d.fixed, q.active[k] = d.active, q.driven[k] = d.driven;
+            q.material[k] = d.material;
+            st.x_ref[k] = d.x_ref;
+            st.z_ref[k] = d.z_ref;
+            for (std::size_t w = 0; w < wall_count; ++w) {
+                st.wall_s[w][k] = d.wall_s[w];
+                if (walls_rolling)
+                    st.wall_rolling[w][k] = d.wall_m[w];
+            }
+            if (theta_ref)
+                st.bond_theta_ref[k] = d.theta_ref;
+            st.lost += d.active ? 0U : 1U;
+        }
+        placed += ds.size();
+        in.get_all(got_pairs);
+        in.get_all(got_bonds);
+        in.get_all(got_events);
+    }
+    if (placed != n)
+        throw std::logic_error("parallel: the pieces do not make the whole world (" +
+                               std::to_string(placed) + " of " + std::to_string(n) + " disks)");
+    std::sort(got_pairs.begin(), got_pairs.end(), by_pair<PairRecord>);
+    for (const PairRecord &pr : got_pairs) {
+        st.pairs.push_back(
+            {static_cast<std::uint32_t>(pr.gi), static_cast<std::uint32_t>(pr.gj), pr.s});
+        if (rolling)
+            st.pair_rolling.push_back(pr.rolling);
+    }
+    std::sort(got_bonds.begin(), got_bonds.end(), by_pair<BondRecord>);
+    for (const BondRecord &br : got_bonds)
+        st.bonds.push_back({static_cast<std::uint32_t>(br.gi), static_cast<std::uint32_t>(br.gj),
+                            br.dx, br.dz, br.dlen});
+    std::sort(got_events.begin(), got_events.end(), [](const EventRecord &a, const EventRecord &b) {
+        return a.step != b.step ? a.step < b.step : by_pair(a, b);
+    });
+    for (const EventRecord &e : got_events)
+        cracks.push_back(e.event);
+    st.wall_on = s.wall_on;
+    st.time = s.time;
+    st.steps = s.steps;
+    st.bonds_formed = s.bonds_formed;
+    st.bonds_formed_count = formed_;
+    st.breaks = {breaks_[0], breaks_[1], breaks_[2]};
+    st.bonds_breakable = s.bonds_breakable;
+    whole.restore(std::move(st));
+    whole.take_clock(local_);
+}
+
+void Piece::gather_disks(std::span<const std::size_t> disks, World &whole) {
+    const auto &p = local_.particles;
+    std::vector<ProbeRecord> mine;
+    for (const std::size_t g : disks) {
+        const std::size_t k = local_of(g);
+        if (k == npos || !own_[k])
+            continue;
+        mine.push_back({g, p.x[k], p.z[k], p.vx[k], p.vz[k], p.theta[k], p.omega[k], p.fx[k],
+                        p.fz[k], p.torque[k], p.inv_m[k], p.active[k], p.fixed[k]});
+    }
+    Bytes b;
+    put_all(b, mine);
+    const std::vector<Bytes> all = t_.gather(std::move(b));
+    if (t_.rank() != 0)
+        return;
+    auto &q = whole.particles;
+    for (const Bytes &from : all) {
+        std::vector<ProbeRecord> got;
+        Reader(from).get_all(got);
+        for (const ProbeRecord &d : got) {
+            const auto k = static_cast<std::size_t>(d.global);
+            q.x[k] = d.x, q.z[k] = d.z, q.vx[k] = d.vx, q.vz[k] = d.vz;
+            q.theta[k] = d.theta, q.omega[k] = d.omega;
+            q.fx[k] = d.fx, q.fz[k] = d.fz, q.torque[k] = d.torque;
+            q.inv_m[k] = d.inv_m, q.active[k] = d.active, q.fixed[k] = d.fixed;
+        }
+    }
+    whole.take_clock(local_);
+}
+
+} // namespace mdem
