@@ -3,8 +3,6 @@
 #include "parallel/piece.hpp"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <cstring>
 #include <numeric>
 #include <stdexcept>
@@ -137,9 +135,6 @@ Piece::Piece(const World &whole, Transport &transport) : t_(transport), local_(w
     deal(Source{whole.state(), global, all}, false);
     local_.take_clock(whole);
     local_.attach(this);
-    if (std::getenv("MDEM_PIECE_DEBUG"))
-        std::fprintf(stderr, "rank %d: %zu own, %zu ghosts, cut %g\n", t_.rank(), own_n_,
-                     ghost_count(), cuts_.empty() ? 0.0 : cuts_[0]);
 }
 
 Piece::~Piece() {
@@ -570,8 +565,10 @@ void Piece::gather(World &whole, std::vector<CrackEvent> &cracks) {
     disks.clear();
     disks.shrink_to_fit();
     const std::vector<Bytes> all = t_.gather(std::move(mine));
-    if (t_.rank() != 0)
+    if (t_.rank() != 0) {
+        whole.take_clock(local_);
         return;
+    }
     std::vector<PairRecord> got_pairs;
     std::vector<BondRecord> got_bonds;
     std::vector<EventRecord> got_events;
@@ -668,6 +665,7 @@ void Piece::gather_disks(std::span<const std::size_t> disks, World &whole) {
     Bytes b;
     put_all(b, mine);
     const std::vector<Bytes> all = t_.gather(std::move(b));
+    whole.take_clock(local_); // on every rank: the run's schedule reads the whole world's clock
     if (t_.rank() != 0)
         return;
     auto &q = whole.particles;
@@ -682,7 +680,6 @@ void Piece::gather_disks(std::span<const std::size_t> disks, World &whole) {
             q.inv_m[k] = d.inv_m, q.active[k] = d.active, q.fixed[k] = d.fixed;
         }
     }
-    whole.take_clock(local_);
 }
 
 } // namespace mdem
