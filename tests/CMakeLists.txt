@@ -19,6 +19,9 @@ mdem_add_gtest(mdem_regression_tests regression/*.cpp)
 target_compile_definitions(mdem_regression_tests PRIVATE MDEM_BINARY="$<TARGET_FILE:mdem>")
 add_dependencies(mdem_regression_tests mdem)
 add_subdirectory(cli)
+if(MDEM_WITH_MPI)
+  add_subdirectory(mpi)
+endif()
 
 # The same thread-count tests when the runtime gives fewer threads than asked for (two at
 # most): the ranges of work are then shared among the threads there are, never skipped.

@@ -8,6 +8,7 @@
 #include "run/simulation_impl.hpp"
 #include "scenario/scenario_loader.hpp"
 #include "support/skip.hpp"
+#include "support/state_hash.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,20 +27,7 @@ const std::string golden_file =
     std::string(MDEM_SOURCE_DIR) + "/tests/regression/golden_hashes.txt";
 
 std::uint64_t hash_state(const World &w) {
-    std::uint64_t h = 1469598103934665603ULL;
-    const auto mix = [&](const void *data, std::size_t n) {
-        const auto *b = static_cast<const unsigned char *>(data);
-        for (std::size_t k = 0; k < n; ++k) {
-            h ^= b[k];
-            h *= 1099511628211ULL;
-        }
-    };
-    const auto &p = w.particles;
-    for (const auto *v : {&p.x, &p.z, &p.vx, &p.vz, &p.theta, &p.omega})
-        mix(v->data(), v->size() * sizeof(double));
-    for (const Bond &b : w.bonds().bonds())
-        mix(&b, sizeof b);
-    return h;
+    return hash_state(w.particles, w.bonds().bonds());
 }
 
 // The scenarios: an example file with overrides, run by the library's run (the CLI's) to
