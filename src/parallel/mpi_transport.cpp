@@ -61,14 +61,16 @@ public:
               "an all-to-all");
         std::vector<Bytes> from(n);
         std::vector<MPI_Request> reqs;
+        // Messages only between ranks that have something for each other (most pairs of
+        // slabs are not neighbours).
         for (std::size_t r = 0; r < n; ++r) {
-            if (static_cast<int>(r) == rank_)
+            if (static_cast<int>(r) == rank_ || in_sizes[r] == 0)
                 continue;
             from[r].resize(in_sizes[r]);
             post(from[r].data(), from[r].size(), static_cast<int>(r), true, reqs);
         }
         for (std::size_t r = 0; r < n; ++r)
-            if (static_cast<int>(r) != rank_)
+            if (static_cast<int>(r) != rank_ && !to[r].empty())
                 post(to[r].data(), to[r].size(), static_cast<int>(r), false, reqs);
         wait(reqs);
         from[static_cast<std::size_t>(rank_)] = std::move(to[static_cast<std::size_t>(rank_)]);

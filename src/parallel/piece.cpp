@@ -66,7 +66,10 @@ public:
         take(&v, sizeof v);
         return v;
     }
+    // An empty message holds empty lists (nothing was sent).
     template <class T> void get_all(std::vector<T> &into) {
+        if (b_.empty())
+            return;
         const auto n = static_cast<std::size_t>(get<std::uint64_t>());
         const std::size_t at = into.size();
         into.resize(at + n);
@@ -293,6 +296,8 @@ void Piece::deal(const Source &src, bool exchange) {
     if (exchange) {
         std::vector<Bytes> to(static_cast<std::size_t>(ranks));
         for (std::size_t r = 0; r < to.size(); ++r) {
+            if (disks[r].empty() && pairs[r].empty() && bonds[r].empty())
+                continue; // no message
             put_all(to[r], disks[r]);
             put_all(to[r], pairs[r]);
             put_all(to[r], bonds[r]);
@@ -404,7 +409,8 @@ void Piece::plan_ghosts() {
         }
     std::vector<Bytes> to(ranks);
     for (std::size_t r = 0; r < ranks; ++r) {
-        put_all(to[r], wanted[r]);
+        if (!wanted[r].empty())
+            put_all(to[r], wanted[r]);
         if (!from[r].empty())
             recv_.push_back({static_cast<int>(r), std::move(from[r]), {}});
     }

@@ -196,8 +196,14 @@ void Simulation::start(const Assembly &assembly, const SimulationOptions &opt) {
 // restored alike) and takes its piece of it.
 void Simulation::distribute() {
     Impl &m = *impl_;
-    if (Transport *t = process_transport())
-        m.piece = std::make_unique<Piece>(*m.world, *t);
+    Transport *t = process_transport();
+    if (!t)
+        return;
+    m.piece = std::make_unique<Piece>(*m.world, *t);
+    if (!m.root()) { // the whole state lives on rank 0 alone (its records and outputs too)
+        m.world.emplace(world_def(m.s));
+        m.world->take_clock(m.piece->world());
+    }
 }
 
 Simulation::Simulation(const ResumeFrom &from) : impl_(std::make_unique<Impl>()) {
@@ -393,6 +399,8 @@ void Simulation::write_run(const fs::path &dir, bool overwrite) {
 
 void Simulation::record_probes() {
     Impl &m = *impl_;
+    if (!m.root())
+        return;
     const World &w = *m.world;
     const std::uint64_t k = w.steps();
     const auto &p = w.particles;
@@ -421,6 +429,8 @@ void Simulation::record_probes() {
 
 void Simulation::record_row() {
     Impl &m = *impl_;
+    if (!m.root())
+        return;
     const World &w = *m.world;
     TimeSeriesRow r;
     fill_shared_figures(m.s, w, blocks(), r);
