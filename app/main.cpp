@@ -50,6 +50,13 @@ int main(int argc, char **argv) {
         ->add_option("--threads", run.threads,
                      "Threads (default: all cores); results are the same for any number")
         ->check(CLI::NonNegativeNumber);
+    run_cmd
+        ->add_option("--processors", run.processors,
+                     "Under mpirun: the pieces PX,PZ of the domain along x and z (PX * PZ = the "
+                     "processes; default: slabs along x, a grid where the domain is tall)")
+        ->delimiter(',')
+        ->expected(2)
+        ->check(CLI::PositiveNumber);
     run_cmd->add_flag("-q,--quiet", run.quiet, "Print nothing but warnings and errors");
 
     mdem::app::PackOptions pack;

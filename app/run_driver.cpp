@@ -7,6 +7,7 @@
 #include "io/checkpoint.hpp"
 #include "io/number_text.hpp"
 #include "mdem/version.hpp"
+#include "parallel/grid.hpp"
 #include "parallel/transport.hpp"
 #include "render/frame.hpp"
 #include "render/renderer.hpp"
@@ -239,6 +240,15 @@ int run_command(const RunOptions &opt) {
     // A write past a file-size limit must fail as an error, not kill the process.
     std::signal(SIGXFSZ, SIG_IGN);
     set_thread_count(opt.threads);
+    if (!opt.processors.empty()) {
+        const int px = opt.processors[0], pz = opt.processors[1];
+        if (px * pz != ProcessGroup::size())
+            return report_error(ScenarioError(
+                "--processors " + std::to_string(px) + "," + std::to_string(pz) + ": " +
+                std::to_string(px * pz) + " pieces for " + std::to_string(ProcessGroup::size()) +
+                " processes (mpirun -np " + std::to_string(px * pz) + ")"));
+        request_grid_shape({px, pz});
+    }
     Progress progress(!opt.quiet && speaks());
     Prepared p;
     if (const int rc = opt.resume.empty() ? prepare_new(opt, progress, p) : prepare_resume(opt, p))

@@ -17,9 +17,10 @@ struct RunOptions {
     bool overwrite = false;        // replace an existing run directory
     bool profile = false;          // print the time spent in each stage
     bool quiet = false;
-    std::string resume;   // a run directory to continue from its checkpoint
-    double stop_at = 0.0; // s: stop there as if interrupted (for tests); 0: never
-    int threads = 0;      // 0: all cores (or OMP_NUM_THREADS)
+    std::string resume;          // a run directory to continue from its checkpoint
+    double stop_at = 0.0;        // s: stop there as if interrupted (for tests); 0: never
+    int threads = 0;             // 0: all cores (or OMP_NUM_THREADS)
+    std::vector<int> processors; // under mpirun: PX, PZ pieces along x and z; empty: chosen
 };
 
 struct PackOptions {

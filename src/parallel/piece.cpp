@@ -144,10 +144,6 @@ Piece::~Piece() {
     local_.attach(nullptr);
 }
 
-int Piece::owner_of(double x) const {
-    return static_cast<int>(std::upper_bound(cuts_.begin(), cuts_.end(), x) - cuts_.begin());
-}
-
 std::size_t Piece::local_of(std::uint64_t global) const {
     const auto it = std::lower_bound(global_.begin(), global_.end(), global);
     return it != global_.end() && *it == global ? static_cast<std::size_t>(it - global_.begin())
@@ -161,48 +157,6 @@ std::uint64_t Piece::global_of_id(std::int64_t id) const {
     return it->second;
 }
 
-// The cuts that give each slab an equal share of the active disks: a histogram of their x
-// (over every rank's own disks when collective), cut where its running count passes each
-// share. The bins are a 4096th of the domain's width: the slabs differ by a bin's disks.
-std::vector<double> Piece::balanced_cuts(std::span<const double> x,
-                                         std::span<const std::uint8_t> own,
-                                         std::span<const std::uint8_t> active, bool collective) {
-    constexpr std::size_t bins = 4096;
-    const int ranks = t_.size();
-    double lo = std::numeric_limits<double>::infinity(), hi = -lo;
-    for (std::size_t k = 0; k < x.size(); ++k)
-        if (own[k] && active[k] && std::isfinite(x[k])) {
-            lo = std::min(lo, x[k]);
-            hi = std::max(hi, x[k]);
-        }
-    if (collective) {
-        lo = t_.min(lo);
-        hi = t_.max(hi);
-    }
-    if (!(lo < hi)) // one position or none: every cut there
-        return std::vector<double>(static_cast<std::size_t>(ranks - 1),
-                                   std::isfinite(lo) ? lo : 0.0);
-    const double width = (hi - lo) / static_cast<double>(bins);
-    std::vector<std::uint64_t> count(bins, 0);
-    for (std::size_t k = 0; k < x.size(); ++k)
-        if (own[k] && active[k] && std::isfinite(x[k]))
-            ++count[std::min(bins - 1, static_cast<std::size_t>((x[k] - lo) / width))];
-    if (collective)
-        t_.sum(count);
-    const std::uint64_t total = std::accumulate(count.begin(), count.end(), std::uint64_t{0});
-    std::vector<double> cuts;
-    std::uint64_t running = 0;
-    std::size_t b = 0;
-    for (int k = 1; k < ranks; ++k) {
-        const std::uint64_t share =
-            total * static_cast<std::uint64_t>(k) / static_cast<std::uint64_t>(ranks);
-        while (b < bins && running + count[b] <= share)
-            running += count[b++];
-        cuts.push_back(lo + width * static_cast<double>(b));
-    }
-    return cuts;
-}
-
 // The disks dealt from `src`: new cuts; each own disk sent to the rank whose slab holds it,
 // to every rank within reach of its slab, and to the ranks of its bond partners; each pair
 // and bond sent with its first disk (to every rank that gets that disk; a rank keeps those
@@ -214,20 +168,21 @@ void Piece::deal(const Source &src, bool exchange) {
     const auto &p = s.particles;
     const std::size_t n = p.size();
     const int ranks = t_.size(), me = t_.rank();
-    cuts_ = balanced_cuts(p.x, src.own, p.active, exchange);
-    // Each own disk's ranks: a run [first, last] by distance, and those of its bond partners.
-    std::vector<int> first(n, 0), last(n, -1);
-    for (std::size_t k = 0; k < n; ++k)
-        if (src.own[k]) {
-            first[k] = owner_of(p.x[k] - reach_);
-            last[k] = owner_of(p.x[k] + reach_);
-        }
+    grid_ = balanced_grid(
+        p.x, p.z, [&](std::size_t k) { return src.own[k] && p.active[k]; }, ranks,
+        requested_grid_shape(), exchange ? &t_ : nullptr);
+    // Each own disk's ranks: the pieces within reach, and those of its bond partners.
+    const auto is_near = [&](std::size_t k, int rank) {
+        bool found = false;
+        grid_.near(p.x[k], p.z[k], reach_, [&](int r) { found |= r == rank; });
+        return found;
+    };
     std::vector<std::pair<std::uint32_t, int>> extra; // (disk, rank)
     for (const Bond &b : s.bonds) {
-        const int oi = owner_of(p.x[b.i]), oj = owner_of(p.x[b.j]);
-        if (src.own[b.i] && (oj < first[b.i] || oj > last[b.i]))
+        const int oi = grid_.owner_of(p.x[b.i], p.z[b.i]), oj = grid_.owner_of(p.x[b.j], p.z[b.j]);
+        if (src.own[b.i] && !is_near(b.i, oj))
             extra.emplace_back(b.i, oj);
-        if (src.own[b.j] && (oi < first[b.j] || oi > last[b.j]))
+        if (src.own[b.j] && !is_near(b.j, oi))
             extra.emplace_back(b.j, oi);
     }
     std::sort(extra.begin(), extra.end());
@@ -236,9 +191,10 @@ void Piece::deal(const Source &src, bool exchange) {
     const auto each_rank = [&](std::size_t k, auto &&f) {
         if (!src.own[k])
             return;
-        for (int r = first[k]; r <= last[k]; ++r)
+        grid_.near(p.x[k], p.z[k], reach_, [&](int r) {
             if (exchange || r == me)
                 f(r);
+        });
         auto it = std::lower_bound(extra.begin(), extra.end(),
                                    std::pair{static_cast<std::uint32_t>(k), 0});
         for (; it != extra.end() && it->first == k; ++it)
@@ -363,7 +319,7 @@ void Piece::deal(const Source &src, bool exchange) {
         }
         if (theta_ref)
             st.bond_theta_ref[k] = d.theta_ref;
-        own_[k] = owner_of(d.x) == me ? 1 : 0;
+        own_[k] = grid_.owner_of(d.x, d.z) == me ? 1 : 0;
         own_n_ += own_[k];
         st.lost += d.active ? 0U : 1U;
     }
@@ -403,7 +359,7 @@ void Piece::plan_ghosts() {
     std::vector<std::vector<std::uint32_t>> from(ranks);
     for (std::size_t k = 0; k < p.size(); ++k)
         if (!own_[k]) {
-            const auto r = static_cast<std::size_t>(owner_of(p.x[k]));
+            const auto r = static_cast<std::size_t>(grid_.owner_of(p.x[k], p.z[k]));
             wanted[r].push_back(global_[k]);
             from[r].push_back(static_cast<std::uint32_t>(k));
         }

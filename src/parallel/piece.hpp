@@ -1,16 +1,18 @@
-// Piece is one rank's share of a world cut among processes along x (a slab each): the disks
-// whose centres lie in its slab (its own), with ghost copies of the others' disks within the
+// Piece is one rank's share of a world cut among processes (parallel/grid.hpp: slabs along x,
+// cut along z too where the domain is tall): the disks whose centres lie in its piece (its
+// own), with ghost copies of the others' disks within the
 // interaction reach of its edges and of its disks' bond partners, all stored in the order of
 // the whole world's disks. Its World steps them all; the exchange (core/world.hpp's
 // PieceExchange) makes the skin test the whole domain's, deals the disks, their contact
 // histories and bonds anew among the ranks at each rebuild of the neighbour list (the cuts
-// moved so that the slabs hold equal numbers of disks), and gives the ghosts their owners'
+// moved so that the pieces hold equal numbers of disks), and gives the ghosts their owners'
 // state after each update. Each disk's sums run over the same pairs and bonds in the same
 // order as in the whole world (docs/physics.md, "Ranks and determinism"), so every disk
 // ends each step with the same bits on any number of ranks.
 #pragma once
 
 #include "core/world.hpp"
+#include "parallel/grid.hpp"
 #include "parallel/transport.hpp"
 
 #include <array>
@@ -57,7 +59,9 @@ public:
 
     std::size_t own_count() const { return own_n_; }
     std::size_t ghost_count() const { return local_.particles.size() - own_n_; }
-    const std::vector<double> &cuts() const { return cuts_; }
+    const PieceGrid &grid() const { return grid_; }
+    // The x cuts between the slabs.
+    const std::vector<double> &cuts() const { return grid_.x_cuts; }
     const PieceTraffic &traffic() const { return traffic_; }
     Transport &transport() { return t_; }
 
@@ -70,9 +74,6 @@ private:
     struct Source; // what a deal takes the disks from
     void deal(const Source &src, bool exchange);
     void plan_ghosts();
-    std::vector<double> balanced_cuts(std::span<const double> x, std::span<const std::uint8_t> own,
-                                      std::span<const std::uint8_t> active, bool collective);
-    int owner_of(double x) const;
     std::size_t local_of(std::uint64_t global) const; // npos when not held
     std::uint64_t global_of_id(std::int64_t id) const;
     void take_events();
@@ -81,7 +82,7 @@ private:
     World local_;
     std::size_t whole_n_ = 0;
     double reach_ = 0.0; // m: how far beyond its slab a piece holds ghosts
-    std::vector<double> cuts_;
+    PieceGrid grid_;
     std::vector<std::uint64_t> global_; // each local disk's storage index in the whole world
     std::vector<std::uint8_t> own_;     // 1: this piece's own disk
     std::size_t own_n_ = 0;

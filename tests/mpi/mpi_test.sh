@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs cut among processes (mpirun, parallel/piece.hpp) against the same runs on one: the
 # golden states (tests/regression/golden_hashes.txt) on 1, 2, 3 and 4 ranks, with and without
-# threads, and every output file the same bytes as the run on one process; a run stopped on 2
+# threads, in slabs and in grids, and every output file the same bytes as the run on one process; a run stopped on 2
 # ranks and resumed on 3; bad input refused once, with exit code 2; a rank killed mid-run
 # taking the others down with it, its last checkpoint resuming to the same end. The 2-core
 # test machine runs 4 ranks oversubscribed; as root, mpirun needs --allow-run-as-root (set
@@ -74,7 +74,17 @@ golden)
         [ "$("$state_hash" "$work/$name.threads/checkpoint.bin")" = "$want" ] ||
             fail "$name on 2 ranks of 2 threads"
         same_outputs "$work/$name.1" "$work/$name.threads"
-        echo "$name: $want on 1 process and on 1, 2, 3, 4 ranks and 2 ranks x 2 threads"
+        # Grids of pieces: 2 x 2, and 3 layers along z.
+        for grid in 4:2,2 3:1,3; do
+            # shellcheck disable=SC2086
+            mpi "${grid%%:*}" run "$src/examples/$file" $sets --processors "${grid#*:}" \
+                -o "$work/$name.grid" -q || fail "$name on a grid ${grid#*:}"
+            [ "$("$state_hash" "$work/$name.grid/checkpoint.bin")" = "$want" ] ||
+                fail "$name on a grid ${grid#*:}"
+            same_outputs "$work/$name.1" "$work/$name.grid"
+            rm -rf "$work/$name.grid"
+        done
+        echo "$name: $want on 1 process, on 1, 2, 3, 4 ranks, 2 ranks x 2 threads, grids 2x2 and 1x3"
     done
     ;;
 resume)
@@ -104,6 +114,11 @@ bad_input)
     out=$(mpi 2 run "$src/examples/cliff_conventional.toml" -o "$work/taken" 2>&1)
     [ $? -eq 2 ] || fail "an existing run directory was not refused: $out"
     [ "$(cat "$work/taken/summary.json")" = keep ] || fail "an existing run was overwritten"
+    # A grid that is not the processes'.
+    out=$(mpi 4 run "$src/examples/cliff_conventional.toml" --processors 3,1 -o "$work/refused" 2>&1)
+    [ $? -eq 2 ] || fail "--processors 3,1 on 4 ranks was not refused: $out"
+    grep -q -- "--processors 3,1: 3 pieces for 4 processes" <<<"$out" || fail "message: $out"
+    [ ! -e "$work/refused" ] || fail "output written for a refused grid"
     ;;
 rank_killed)
     # A rank killed mid-run: mpirun takes the others down, the checkpoint written before stays
