@@ -100,6 +100,16 @@ public:
         return all;
     }
 
+    void broadcast(Bytes &bytes) override {
+        std::uint64_t size = bytes.size();
+        check(MPI_Bcast(&size, 1, MPI_UINT64_T, 0, MPI_COMM_WORLD), "a broadcast");
+        bytes.resize(size);
+        for (std::size_t at = 0; at < size; at += max_message)
+            check(MPI_Bcast(bytes.data() + at, static_cast<int>(std::min(max_message, size - at)),
+                            MPI_BYTE, 0, MPI_COMM_WORLD),
+                  "a broadcast");
+    }
+
     void exchange(std::span<const Outgoing> out, std::span<const Incoming> in) override {
         reqs_.clear();
         for (const Incoming &m : in)

@@ -471,7 +471,7 @@ bool Piece::any_blowup() {
     return t_.any(local_.find_blowup().has_value());
 }
 
-void Piece::gather(World &whole, std::vector<CrackEvent> &cracks) {
+void Piece::gather(World &whole, std::vector<CrackEvent> &cracks, bool everywhere) {
     const WorldStateView s = local_.state();
     const auto &p = s.particles;
     const bool rolling = !s.pair_rolling.empty();
@@ -526,8 +526,20 @@ void Piece::gather(World &whole, std::vector<CrackEvent> &cracks) {
     put_all(mine, events);
     disks.clear();
     disks.shrink_to_fit();
-    const std::vector<Bytes> all = t_.gather(std::move(mine));
-    if (t_.rank() != 0) {
+    std::vector<Bytes> all = t_.gather(std::move(mine));
+    if (everywhere) { // rank 0's list of every rank's bytes, to all
+        Bytes joined;
+        for (const Bytes &b : all) {
+            put<std::uint64_t>(joined, b.size());
+            joined.insert(joined.end(), b.begin(), b.end());
+        }
+        t_.broadcast(joined);
+        all.assign(static_cast<std::size_t>(t_.size()), {});
+        Reader in(joined);
+        for (Bytes &b : all)
+            in.get_all(b);
+    }
+    if (all.empty()) {
         whole.take_clock(local_);
         return;
     }

@@ -48,11 +48,11 @@ public:
     // Collective figures of the whole domain.
     double max_speed();
     bool any_blowup();
-    // The whole state on rank 0: `whole` restored from the pieces (its clock taken from
-    // this piece's), and the crack events of the steps since the last gather appended to
-    // `cracks` in the order the whole world would give them. Collective; elsewhere nothing
-    // changes.
-    void gather(World &whole, std::vector<CrackEvent> &cracks);
+    // The whole state on rank 0 (`everywhere`: on every rank): `whole` restored from the
+    // pieces (its clock taken from this piece's), and the crack events of the steps since the
+    // last gather appended to `cracks` in the order the whole world would give them.
+    // Collective; elsewhere only the clock is taken.
+    void gather(World &whole, std::vector<CrackEvent> &cracks, bool everywhere = false);
     // The state of the given disks (storage indices of the whole world) into `whole` on
     // rank 0, with the clock; collective.
     void gather_disks(std::span<const std::size_t> disks, World &whole);

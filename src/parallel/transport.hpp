@@ -30,6 +30,8 @@ public:
     virtual std::vector<Bytes> all_to_all(std::vector<Bytes> to) = 0;
     // Each rank's bytes, by rank, on rank 0 (an empty list elsewhere).
     virtual std::vector<Bytes> gather(Bytes mine) = 0;
+    // Rank 0's bytes on every rank (`bytes` replaced elsewhere).
+    virtual void broadcast(Bytes &bytes) = 0;
 
     // Point to point, with sizes both sides know: each outgoing array to its rank and each
     // incoming one filled from its rank (one message each way per peer), then all complete.

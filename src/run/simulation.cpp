@@ -183,7 +183,8 @@ void Simulation::start(const Assembly &assembly, const SimulationOptions &opt) {
     m.stability_limit = built.limit.dt;
     m.warnings = std::move(built.warnings);
     m.world.emplace(std::move(built.world));
-    m.stabilised = stabilise(m.s, *m.world, stage_progress(opt, "stabilising"));
+    m.stabilised =
+        stabilise(m.s, *m.world, stage_progress(opt, "stabilising"), process_transport());
     drive_base_layer(m.s, *m.world);
     m.probes = resolve_probes(m.s, *m.world);
     schedule();

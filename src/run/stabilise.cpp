@@ -1,13 +1,17 @@
 #include "run/stabilise.hpp"
 
 #include "analysis/deposit.hpp"
+#include "parallel/piece.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <vector>
 
 namespace mdem {
 
-StabiliseReport stabilise(const Scenario &s, World &w, const BuildProgress &progress) {
+StabiliseReport stabilise(const Scenario &s, World &w, const BuildProgress &progress,
+                          Transport *ranks) {
     const StabiliseSpec &st = s.stabilise;
     StabiliseReport rep;
     if (st.duration <= 0.0)
@@ -19,17 +23,29 @@ StabiliseReport stabilise(const Scenario &s, World &w, const BuildProgress &prog
     w.bonds_breakable = st.breakable;
     const auto check_every = static_cast<std::uint64_t>(std::max(1.0, 0.05 / s.run.dt));
     const auto total = static_cast<std::uint64_t>(std::llround(st.duration / s.run.dt));
+    // Cut among ranks: the steps are the pieces', the largest speed every rank's.
+    std::optional<Piece> piece;
+    if (ranks)
+        piece.emplace(w, *ranks);
     for (std::uint64_t k = 1; k <= total; ++k) {
-        w.step();
+        if (piece)
+            piece->step();
+        else
+            w.step();
         if (k % check_every == 0) {
-            const double v = w.max_speed();
+            const double v = piece ? piece->max_speed() : w.max_speed();
             if (progress)
-                progress(w.time(), v);
+                progress(piece ? piece->world().time() : w.time(), v);
             if (st.rest_speed > 0.0 && v < st.rest_speed) {
                 rep.at_rest = true;
                 break;
             }
         }
+    }
+    if (piece) { // the whole state on every rank; the stage's breaks are not the run's events
+        std::vector<CrackEvent> stage_cracks;
+        piece->gather(w, stage_cracks, true);
+        piece.reset();
     }
     w.hold_schedule = false;
     w.bonds_breakable = breakable;

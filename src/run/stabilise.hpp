@@ -8,12 +8,16 @@
 #include "core/world.hpp"
 #include "mdem/records.hpp"
 #include "mdem/scenario.hpp"
+#include "parallel/transport.hpp"
 #include "scenario/builder.hpp"
 
 namespace mdem {
 
 // Runs the stage on `w` (nothing when stabilise.duration is 0); `progress` is told the
-// stage's time and largest disk speed every check.
-StabiliseReport stabilise(const Scenario &s, World &w, const BuildProgress &progress = {});
+// stage's time and largest disk speed every check. With a transport (mpirun), every rank
+// holding the same `w`: the stage steps it cut among the ranks (parallel/piece.hpp), and
+// every rank has the whole state again at its end.
+StabiliseReport stabilise(const Scenario &s, World &w, const BuildProgress &progress = {},
+                          Transport *ranks = nullptr);
 
 } // namespace mdem

@@ -3,7 +3,7 @@
 add_executable(mdem_state_hash state_hash.cpp)
 target_link_libraries(mdem_state_hash PRIVATE mdem_io mdem_core mdem_warnings)
 target_include_directories(mdem_state_hash PRIVATE ${CMAKE_SOURCE_DIR}/tests)
-foreach(case golden resume bad_input rank_killed)
+foreach(case golden stabilise resume bad_input rank_killed)
   add_test(NAME mpi.${case}
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mpi_test.sh $<TARGET_FILE:mdem>
                    $<TARGET_FILE:mdem_state_hash> ${CMAKE_SOURCE_DIR} ${case})

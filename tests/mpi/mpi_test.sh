@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Runs cut among processes (mpirun, parallel/piece.hpp) against the same runs on one: the
 # golden states (tests/regression/golden_hashes.txt) on 1, 2, 3 and 4 ranks, with and without
-# threads, in slabs and in grids, and every output file the same bytes as the run on one process; a run stopped on 2
-# ranks and resumed on 3; bad input refused once, with exit code 2; a rank killed mid-run
-# taking the others down with it, its last checkpoint resuming to the same end. The 2-core
-# test machine runs 4 ranks oversubscribed; as root, mpirun needs --allow-run-as-root (set
-# here, not in users' commands). Usage: mpi_test.sh MDEM STATE_HASH SOURCE_DIR CASE
+# threads, in slabs and in grids, and every output file the same bytes as the run on one
+# process; a stabilising stage cut among ranks; a run stopped on 2 ranks and resumed on 3;
+# bad input refused once, with exit code 2; a rank killed mid-run taking the others down
+# with it, its last checkpoint resuming to the same end. The 2-core test machine runs 4 ranks
+# oversubscribed; as root, mpirun needs --allow-run-as-root (set here, not in users'
+# commands). Usage: mpi_test.sh MDEM STATE_HASH SOURCE_DIR CASE
 set -uo pipefail
 mdem=$1
 state_hash=$2
@@ -99,6 +100,19 @@ resume)
     mpi 3 run --resume "$work/cut" -q || fail "the resume on 3 ranks"
     [ "$("$state_hash" "$work/cut/checkpoint.bin")" = "$(golden case_b_0.5s)" ] || fail "resumed state"
     same_outputs "$work/whole" "$work/cut"
+    ;;
+stabilise)
+    # A breakable stabilising stage stepped cut among the ranks, then the run.
+    sets="--set stabilise.duration=0.2 --set stabilise.breakable=true --set run.duration=0.3"
+    # shellcheck disable=SC2086
+    "$mdem" run "$src/examples/cliff_modified.toml" $sets -o "$work/whole" -q || fail "one process"
+    for grid in 2:2,1 3:1,3; do
+        # shellcheck disable=SC2086
+        mpi "${grid%%:*}" run "$src/examples/cliff_modified.toml" $sets --processors "${grid#*:}" \
+            -o "$work/cut" -q || fail "on a grid ${grid#*:}"
+        same_outputs "$work/whole" "$work/cut"
+        rm -rf "$work/cut"
+    done
     ;;
 bad_input)
     # Every rank meets the bad key: exit code 2, one line said (by rank 0), nothing written.
