@@ -151,6 +151,7 @@ private:
 
 std::unique_ptr<MpiTransport> g_transport;
 bool g_started = false;
+int g_node_size = 1;
 
 // Started by an MPI launcher: OpenMPI's mpirun, or a PMI/PMIx one.
 bool launched_by_mpirun() {
@@ -174,6 +175,11 @@ ProcessGroup::ProcessGroup(int &argc, char **&argv) {
     MPI_Comm_size(MPI_COMM_WORLD, &size);
     if (size > 1)
         g_transport = std::make_unique<MpiTransport>();
+    MPI_Comm node;
+    check(MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node),
+          "MPI_Comm_split_type");
+    MPI_Comm_size(node, &g_node_size);
+    MPI_Comm_free(&node);
 }
 
 ProcessGroup::~ProcessGroup() {
@@ -189,6 +195,9 @@ int ProcessGroup::rank() {
 }
 int ProcessGroup::size() {
     return g_transport ? g_transport->size() : 1;
+}
+int ProcessGroup::node_size() {
+    return g_node_size;
 }
 
 void ProcessGroup::abort(int code) {

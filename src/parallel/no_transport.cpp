@@ -13,6 +13,9 @@ int ProcessGroup::rank() {
 int ProcessGroup::size() {
     return 1;
 }
+int ProcessGroup::node_size() {
+    return 1;
+}
 void ProcessGroup::abort(int code) {
     std::exit(code);
 }

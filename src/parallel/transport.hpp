@@ -69,6 +69,8 @@ public:
     // This process's rank and the number of processes (0 and 1 without MPI).
     static int rank();
     static int size();
+    // The processes on this machine (this one among them; 1 without MPI).
+    static int node_size();
     // Takes every process down at once, with `code` (a rank that failed).
     [[noreturn]] static void abort(int code);
 };

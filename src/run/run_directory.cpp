@@ -11,6 +11,7 @@
 #include "io/number_text.hpp"
 #include "io/vtk_writer.hpp"
 #include "mdem/version.hpp"
+#include "parallel/transport.hpp"
 #include "render/frame.hpp"
 #include "scenario/resources.hpp"
 #include "scenario/scenario_loader.hpp"
@@ -190,10 +191,18 @@ void check_resources(const Scenario &s, const fs::path &dir) {
     const ResourceEstimate e = estimate_resources(s);
     const auto gb = [](double b) { return fixed_decimals(b / 1e9, 2) + " GB"; };
     const double mem = available_memory();
-    if (mem > 0.0 && e.memory_bytes > 0.9 * mem)
+    // Run by mpirun, each process of this machine holds the whole world while the run is set
+    // up (parallel/piece.hpp), and then its piece of it beside (rank 0 the whole world).
+    const int ranks = ProcessGroup::size(), here = ProcessGroup::node_size();
+    const double need = e.memory_bytes * here * (1.0 + (ranks > 1 ? 1.0 / ranks : 0.0));
+    if (mem > 0.0 && need > 0.9 * mem)
         throw ScenarioError(s.path + ": packing: about " + fixed_decimals(e.disks, 0) +
-                            " disks would need about " + gb(e.memory_bytes) +
-                            " of memory; this machine has " + gb(mem) + " available");
+                            " disks would need about " + gb(need) + " of memory" +
+                            (here > 1 ? " (" + std::to_string(here) +
+                                            " processes here, each holding the whole world "
+                                            "while the run is set up)"
+                                      : "") +
+                            "; this machine has " + gb(mem) + " available");
     fs::path probe = fs::absolute(dir);
     while (!probe.empty() && !fs::exists(probe))
         probe = probe.parent_path();
