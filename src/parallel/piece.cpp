@@ -277,8 +277,11 @@ void Piece::deal(const Source &src, bool exchange) {
         got_pairs = std::move(pairs[r]);
         got_bonds = std::move(bonds[r]);
     }
-    std::sort(got_disks.begin(), got_disks.end(),
-              [](const DiskRecord &a, const DiskRecord &b) { return a.global < b.global; });
+    // Each sender's disks come in storage order: their places in it, sorted (not the records).
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> order(got_disks.size());
+    for (std::size_t k = 0; k < got_disks.size(); ++k)
+        order[k] = {got_disks[k].global, static_cast<std::uint32_t>(k)};
+    std::sort(order.begin(), order.end());
     // The local world, in the whole world's order.
     const std::size_t m = got_disks.size();
     ParticleStore &q = st.particles;
@@ -300,7 +303,7 @@ void Piece::deal(const Source &src, bool exchange) {
     own_.resize(m);
     own_n_ = 0;
     for (std::size_t k = 0; k < m; ++k) {
-        const DiskRecord &d = got_disks[k];
+        const DiskRecord &d = got_disks[order[k].second];
         global_[k] = d.global;
         q.id[k] = d.id;
         q.x[k] = d.x, q.z[k] = d.z, q.vx[k] = d.vx, q.vz[k] = d.vz;
