@@ -206,7 +206,18 @@ void ProcessGroup::abort(int code) {
     std::exit(code);
 }
 
+// A program that started MPI itself (a host embedding the library) has its processes too.
 Transport *process_transport() {
+    if (!g_transport && !g_started) {
+        int started = 0, finished = 0;
+        MPI_Initialized(&started);
+        MPI_Finalized(&finished);
+        int size = 1;
+        if (started && !finished)
+            MPI_Comm_size(MPI_COMM_WORLD, &size);
+        if (size > 1)
+            g_transport = std::make_unique<MpiTransport>();
+    }
     return g_transport.get();
 }
 

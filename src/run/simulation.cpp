@@ -383,6 +383,8 @@ void Simulation::add_observer(Observer &o) {
 
 void Simulation::write_run(const fs::path &dir, bool overwrite) {
     Impl &m = *impl_;
+    if (!m.root())
+        return; // cut among processes, rank 0 writes the run directory
     prepare_run_directory(dir, overwrite);
     write_file_atomic(dir / "scenario.toml", resolved_scenario_text(m.s));
     auto owned = std::make_unique<RunDirectory>(dir);
