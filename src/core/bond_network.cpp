@@ -341,10 +341,16 @@ void BondNetwork::build_incidence(std::size_t n) {
 void BondNetwork::restore(std::vector<Bond> bonds, const BondLaw &law, std::size_t formed_count,
                           const BreakCounts &breaks, std::vector<double> theta_ref,
                           std::vector<BondLaw> pair_laws, std::uint32_t materials) {
-    bonds_ = std::move(bonds);
+    swap_in(bonds, theta_ref, law, formed_count, breaks, std::move(pair_laws), materials);
+}
+
+void BondNetwork::swap_in(std::vector<Bond> &bonds, std::vector<double> &theta_ref,
+                          const BondLaw &law, std::size_t formed_count, const BreakCounts &breaks,
+                          std::vector<BondLaw> pair_laws, std::uint32_t materials) {
+    std::swap(bonds_, bonds);
     pair_laws_ = std::move(pair_laws);
     materials_ = materials;
-    theta_ref_ = std::move(theta_ref);
+    std::swap(theta_ref_, theta_ref);
     // The canonical order, whatever order they came in: forces are summed in this order.
     std::sort(bonds_.begin(), bonds_.end(),
               [](const Bond &a, const Bond &b) { return a.i != b.i ? a.i < b.i : a.j < b.j; });

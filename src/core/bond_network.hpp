@@ -172,6 +172,11 @@ public:
     void restore(std::vector<Bond> bonds, const BondLaw &law, std::size_t formed_count,
                  const BreakCounts &breaks, std::vector<double> theta_ref = {},
                  std::vector<BondLaw> pair_laws = {}, std::uint32_t materials = 0);
+    // The same, the network taking the contents of `bonds` and `theta_ref` and leaving its
+    // old ones there (their memory kept for a caller that restores again and again).
+    void swap_in(std::vector<Bond> &bonds, std::vector<double> &theta_ref, const BondLaw &law,
+                 std::size_t formed_count, const BreakCounts &breaks,
+                 std::vector<BondLaw> pair_laws = {}, std::uint32_t materials = 0);
 
 private:
     void build_incidence(std::size_t n);

@@ -58,14 +58,20 @@ public:
     // and with keep_rolling the pairs' rolling histories (zeros when none were saved).
     void restore(std::vector<PairContact> pairs, std::vector<double> x_ref,
                  std::vector<double> z_ref, std::vector<double> rolling = {}) {
-        pairs_ = std::move(pairs);
-        rolling_ = std::move(rolling);
+        swap_in(pairs, x_ref, z_ref, rolling);
+    }
+    // The same, the list taking the contents of the arguments and leaving its old ones there
+    // (their memory kept for a caller that restores again and again).
+    void swap_in(std::vector<PairContact> &pairs, std::vector<double> &x_ref,
+                 std::vector<double> &z_ref, std::vector<double> &rolling) {
+        std::swap(pairs_, pairs);
+        std::swap(rolling_, rolling);
         if (!keep_rolling_)
             rolling_.clear();
         else if (rolling_.size() != pairs_.size())
             rolling_.assign(pairs_.size(), 0.0);
-        x_ref_ = std::move(x_ref);
-        z_ref_ = std::move(z_ref);
+        std::swap(x_ref_, x_ref);
+        std::swap(z_ref_, z_ref);
         build_incidence();
     }
     // The first pair whose first disk is i or after (the list is sorted by (i, j)).

@@ -913,6 +913,10 @@ WorldStateView World::state() const {
 }
 
 void World::restore(WorldState st) {
+    swap_in(st);
+}
+
+void World::swap_in(WorldState &st) {
     if (st.bonds_formed && def_.bond_law.corotational &&
         st.bond_theta_ref.size() != st.particles.size())
         throw std::invalid_argument(
@@ -922,14 +926,13 @@ void World::restore(WorldState st) {
     wall_near_rebuild_ = ~std::uint64_t{0}; // and the disks near the walls found again
     moving_masses_ = ~std::uint64_t{0};     // and the runs of moving disks
     wall_s_clear_ = {};
-    particles = std::move(st.particles);
-    nlist_.restore(std::move(st.pairs), std::move(st.x_ref), std::move(st.z_ref),
-                   std::move(st.pair_rolling));
-    wall_s_ = std::move(st.wall_s);
+    std::swap(particles, st.particles);
+    nlist_.swap_in(st.pairs, st.x_ref, st.z_ref, st.pair_rolling);
+    std::swap(wall_s_, st.wall_s);
     // A state saved without rolling resistance continues with its rolling springs at rest.
     const std::size_t rolling_n = def_.contact.rolling() ? particles.size() : 0;
     for (std::size_t w = 0; w < wall_count; ++w) {
-        wall_m_[w] = std::move(st.wall_rolling[w]);
+        std::swap(wall_m_[w], st.wall_rolling[w]);
         if (wall_m_[w].size() != rolling_n)
             wall_m_[w].assign(rolling_n, 0.0);
     }
@@ -938,8 +941,8 @@ void World::restore(WorldState st) {
     steps_ = st.steps;
     lost_ = st.lost;
     if (st.bonds_formed)
-        bonds_.restore(std::move(st.bonds), def_.bond_law, st.bonds_formed_count, st.breaks,
-                       std::move(st.bond_theta_ref), def_.materials.bond, def_.materials.count);
+        bonds_.swap_in(st.bonds, st.bond_theta_ref, def_.bond_law, st.bonds_formed_count,
+                       st.breaks, def_.materials.bond, def_.materials.count);
     bonds_breakable = st.bonds_breakable;
     initialised_ = true;
 }

@@ -205,6 +205,9 @@ public:
     WorldStateView state() const;
     // Restores a state taken from a world built with the same definition.
     void restore(WorldState st);
+    // The same, the world taking the contents of `st` and leaving its old state's arrays
+    // there (their memory kept for a caller that restores again and again: a piece's deals).
+    void swap_in(WorldState &st);
 
     // A state that cannot be trusted: a non-finite position or velocity, or a disk that
     // moved more than `max_step_fraction` of its radius in the last step.

@@ -117,7 +117,21 @@ struct Piece::Source {
     std::span<const std::uint8_t> own;
 };
 
-Piece::Piece(const World &whole, Transport &transport) : t_(transport), local_(whole.def()) {
+// What a deal builds, kept from one deal to the next with the memory it took.
+struct Piece::Buffers {
+    std::vector<std::vector<DiskRecord>> disks; // to each rank
+    std::vector<std::vector<PairRecord>> pairs;
+    std::vector<std::vector<BondRecord>> bonds;
+    std::vector<DiskRecord> got_disks; // from every rank
+    std::vector<PairRecord> got_pairs;
+    std::vector<BondRecord> got_bonds;
+    std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
+    std::vector<std::pair<std::uint32_t, int>> extra;
+    WorldState spare; // the piece's state before the last deal
+};
+
+Piece::Piece(const World &whole, Transport &transport)
+    : t_(transport), local_(whole.def()), buf_(std::make_unique<Buffers>()) {
     const auto &p = whole.particles;
     whole_n_ = p.size();
     reach_ = ghost_reach(whole);
@@ -177,7 +191,9 @@ void Piece::deal(const Source &src, bool exchange) {
         grid_.near(p.x[k], p.z[k], reach_, [&](int r) { found |= r == rank; });
         return found;
     };
-    std::vector<std::pair<std::uint32_t, int>> extra; // (disk, rank)
+    Buffers &bf = *buf_;
+    std::vector<std::pair<std::uint32_t, int>> &extra = bf.extra; // (disk, rank)
+    extra.clear();
     for (const Bond &b : s.bonds) {
         const int oi = grid_.owner_of(p.x[b.i], p.z[b.i]), oj = grid_.owner_of(p.x[b.j], p.z[b.j]);
         if (src.own[b.i] && !is_near(b.i, oj))
@@ -204,9 +220,17 @@ void Piece::deal(const Source &src, bool exchange) {
     const bool rolling = !s.pair_rolling.empty();
     const bool walls_rolling = !s.wall_rolling[0].empty();
     const bool theta_ref = s.bonds_formed && s.bond_theta_ref.size() == n;
-    std::vector<std::vector<DiskRecord>> disks(static_cast<std::size_t>(ranks));
-    std::vector<std::vector<PairRecord>> pairs(static_cast<std::size_t>(ranks));
-    std::vector<std::vector<BondRecord>> bonds(static_cast<std::size_t>(ranks));
+    auto &disks = bf.disks;
+    auto &pairs = bf.pairs;
+    auto &bonds = bf.bonds;
+    disks.resize(static_cast<std::size_t>(ranks));
+    pairs.resize(static_cast<std::size_t>(ranks));
+    bonds.resize(static_cast<std::size_t>(ranks));
+    for (std::size_t r = 0; r < disks.size(); ++r) {
+        disks[r].clear();
+        pairs[r].clear();
+        bonds[r].clear();
+    }
     for (std::size_t k = 0; k < n; ++k)
         each_rank(k, [&](int r) {
             DiskRecord d{};
@@ -238,31 +262,33 @@ void Piece::deal(const Source &src, bool exchange) {
         const BondRecord rec{src.global[b.i], src.global[b.j], b.dx, b.dz, b.dlen};
         each_rank(b.i, [&](int r) { bonds[static_cast<std::size_t>(r)].push_back(rec); });
     }
-    // The state every rank shares.
-    WorldState st;
+    // The state every rank shares, built in the arrays of the state before the last deal.
+    WorldState &st = bf.spare;
     st.wall_on = s.wall_on;
     st.time = s.time;
     st.steps = s.steps;
     st.bonds_formed = s.bonds_formed;
     st.bonds_breakable = s.bonds_breakable;
-    // What this rank gets.
-    std::vector<DiskRecord> got_disks;
-    std::vector<PairRecord> got_pairs;
-    std::vector<BondRecord> got_bonds;
+    // What this rank gets: its own records where they are (kept buffers: fresh memory costs
+    // its page faults, on this project's machine as much as the deal's copies), the others'
+    // appended from their messages.
+    auto &got_disks = bf.got_disks;
+    auto &got_pairs = bf.got_pairs;
+    auto &got_bonds = bf.got_bonds;
+    const auto self = static_cast<std::size_t>(me);
+    got_disks.swap(disks[self]);
+    got_pairs.swap(pairs[self]);
+    got_bonds.swap(bonds[self]);
     if (exchange) {
         std::vector<Bytes> to(static_cast<std::size_t>(ranks));
         for (std::size_t r = 0; r < to.size(); ++r) {
-            if (disks[r].empty() && pairs[r].empty() && bonds[r].empty())
+            if (r == self || (disks[r].empty() && pairs[r].empty() && bonds[r].empty()))
                 continue; // no message
             put_all(to[r], disks[r]);
             put_all(to[r], pairs[r]);
             put_all(to[r], bonds[r]);
-            if (static_cast<int>(r) != me)
-                traffic_.deal_bytes += to[r].size();
+            traffic_.deal_bytes += to[r].size();
         }
-        disks.clear();
-        pairs.clear();
-        bonds.clear();
         ++traffic_.deals;
         const std::vector<Bytes> from = t_.all_to_all(std::move(to));
         for (const Bytes &b : from) {
@@ -271,14 +297,10 @@ void Piece::deal(const Source &src, bool exchange) {
             in.get_all(got_pairs);
             in.get_all(got_bonds);
         }
-    } else {
-        const auto r = static_cast<std::size_t>(me);
-        got_disks = std::move(disks[r]);
-        got_pairs = std::move(pairs[r]);
-        got_bonds = std::move(bonds[r]);
     }
     // Each sender's disks come in storage order: their places in it, sorted (not the records).
-    std::vector<std::pair<std::uint64_t, std::uint32_t>> order(got_disks.size());
+    auto &order = bf.order;
+    order.resize(got_disks.size());
     for (std::size_t k = 0; k < got_disks.size(); ++k)
         order[k] = {got_disks[k].global, static_cast<std::uint32_t>(k)};
     std::sort(order.begin(), order.end());
@@ -299,6 +321,9 @@ void Piece::deal(const Source &src, bool exchange) {
     }
     if (theta_ref)
         st.bond_theta_ref.resize(m);
+    if (!theta_ref)
+        st.bond_theta_ref.clear();
+    st.lost = 0;
     global_.resize(m);
     own_.resize(m);
     own_n_ = 0;
@@ -327,8 +352,10 @@ void Piece::deal(const Source &src, bool exchange) {
         st.lost += d.active ? 0U : 1U;
     }
     got_disks.clear();
-    got_disks.shrink_to_fit();
     // The pairs and bonds whose two disks this rank holds, in the whole world's order.
+    st.pairs.clear();
+    st.pair_rolling.clear();
+    st.bonds.clear();
     std::sort(got_pairs.begin(), got_pairs.end(), by_pair<PairRecord>);
     for (const PairRecord &pr : got_pairs) {
         const std::size_t i = local_of(pr.gi), j = local_of(pr.gj);
@@ -346,7 +373,9 @@ void Piece::deal(const Source &src, bool exchange) {
                                 br.dz, br.dlen});
     }
     st.bonds_formed_count = st.bonds.size();
-    local_.restore(std::move(st));
+    got_pairs.clear();
+    got_bonds.clear();
+    local_.swap_in(st); // `st` keeps the state before, its memory for the next deal
     if (exchange)
         local_.rebuild_list();
     plan_ghosts();

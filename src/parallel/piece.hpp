@@ -18,6 +18,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -107,6 +108,8 @@ private:
     };
     std::vector<Pending> pending_;
     PieceTraffic traffic_;
+    struct Buffers;
+    std::unique_ptr<Buffers> buf_;
 };
 
 } // namespace mdem
