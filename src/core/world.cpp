@@ -941,8 +941,8 @@ void World::swap_in(WorldState &st) {
     steps_ = st.steps;
     lost_ = st.lost;
     if (st.bonds_formed)
-        bonds_.swap_in(st.bonds, st.bond_theta_ref, def_.bond_law, st.bonds_formed_count,
-                       st.breaks, def_.materials.bond, def_.materials.count);
+        bonds_.swap_in(st.bonds, st.bond_theta_ref, def_.bond_law, st.bonds_formed_count, st.breaks,
+                       def_.materials.bond, def_.materials.count);
     bonds_breakable = st.bonds_breakable;
     initialised_ = true;
 }

@@ -13,6 +13,7 @@ namespace mdem {
 namespace {
 
 constexpr std::size_t npos = ~std::size_t{0};
+constexpr std::uint32_t no_place = ~std::uint32_t{0};
 
 // One disk as it travels between ranks: every per-disk field of a WorldState.
 struct DiskRecord {
@@ -127,6 +128,9 @@ struct Piece::Buffers {
     std::vector<BondRecord> got_bonds;
     std::vector<std::pair<std::uint64_t, std::uint32_t>> order;
     std::vector<std::pair<std::uint32_t, int>> extra;
+    std::vector<std::uint32_t> renumber; // each disk's place after the deal, if kept
+    std::vector<std::uint64_t> global;   // the piece's storage indices and owners after it
+    std::vector<std::uint8_t> own;
     WorldState spare; // the piece's state before the last deal
 };
 
@@ -256,11 +260,17 @@ void Piece::deal(const Source &src, bool exchange) {
         const PairContact &pc = s.pairs[k];
         const PairRecord rec{src.global[pc.i], src.global[pc.j], pc.s,
                              rolling ? s.pair_rolling[k] : 0.0};
-        each_rank(pc.i, [&](int r) { pairs[static_cast<std::size_t>(r)].push_back(rec); });
+        each_rank(pc.i, [&](int r) {
+            if (r != me) // this rank's own pairs are taken from its world below
+                pairs[static_cast<std::size_t>(r)].push_back(rec);
+        });
     }
     for (const Bond &b : s.bonds) {
         const BondRecord rec{src.global[b.i], src.global[b.j], b.dx, b.dz, b.dlen};
-        each_rank(b.i, [&](int r) { bonds[static_cast<std::size_t>(r)].push_back(rec); });
+        each_rank(b.i, [&](int r) {
+            if (r != me)
+                bonds[static_cast<std::size_t>(r)].push_back(rec);
+        });
     }
     // The state every rank shares, built in the arrays of the state before the last deal.
     WorldState &st = bf.spare;
@@ -277,8 +287,6 @@ void Piece::deal(const Source &src, bool exchange) {
     auto &got_bonds = bf.got_bonds;
     const auto self = static_cast<std::size_t>(me);
     got_disks.swap(disks[self]);
-    got_pairs.swap(pairs[self]);
-    got_bonds.swap(bonds[self]);
     if (exchange) {
         std::vector<Bytes> to(static_cast<std::size_t>(ranks));
         for (std::size_t r = 0; r < to.size(); ++r) {
@@ -324,12 +332,16 @@ void Piece::deal(const Source &src, bool exchange) {
     if (!theta_ref)
         st.bond_theta_ref.clear();
     st.lost = 0;
-    global_.resize(m);
-    own_.resize(m);
+    // The new places' storage indices and owners (the source's, which `src` may be, are read
+    // below: they are replaced at the end).
+    auto &global = bf.global;
+    auto &own = bf.own;
+    global.resize(m);
+    own.resize(m);
     own_n_ = 0;
     for (std::size_t k = 0; k < m; ++k) {
         const DiskRecord &d = got_disks[order[k].second];
-        global_[k] = d.global;
+        global[k] = d.global;
         q.id[k] = d.id;
         q.x[k] = d.x, q.z[k] = d.z, q.vx[k] = d.vx, q.vz[k] = d.vz;
         q.theta[k] = d.theta, q.omega[k] = d.omega;
@@ -347,34 +359,103 @@ void Piece::deal(const Source &src, bool exchange) {
         }
         if (theta_ref)
             st.bond_theta_ref[k] = d.theta_ref;
-        own_[k] = grid_.owner_of(d.x, d.z) == me ? 1 : 0;
-        own_n_ += own_[k];
+        own[k] = grid_.owner_of(d.x, d.z) == me ? 1 : 0;
+        own_n_ += own[k];
         st.lost += d.active ? 0U : 1U;
     }
+    // The new place of each disk of the world dealt from that this rank holds after the deal
+    // (both lists in storage order: one walk).
+    auto &renumber = bf.renumber;
+    renumber.assign(n, no_place);
+    for (std::size_t k = 0, at = 0; k < n && at < m; ++k) {
+        while (at < m && global[at] < src.global[k])
+            ++at;
+        if (at < m && global[at] == src.global[k])
+            renumber[k] = static_cast<std::uint32_t>(at);
+    }
     got_disks.clear();
-    // The pairs and bonds whose two disks this rank holds, in the whole world's order.
+    // The pairs and bonds whose two disks this rank holds, in the whole world's order: its
+    // own, from its world (renumbered, in order), merged with the others' (sorted).
     st.pairs.clear();
     st.pair_rolling.clear();
     st.bonds.clear();
     std::sort(got_pairs.begin(), got_pairs.end(), by_pair<PairRecord>);
-    for (const PairRecord &pr : got_pairs) {
-        const std::size_t i = local_of(pr.gi), j = local_of(pr.gj);
-        if (i == npos || j == npos)
-            continue;
-        st.pairs.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), pr.s});
-        if (rolling)
-            st.pair_rolling.push_back(pr.rolling);
-    }
     std::sort(got_bonds.begin(), got_bonds.end(), by_pair<BondRecord>);
-    for (const BondRecord &br : got_bonds) {
-        const std::size_t i = local_of(br.gi), j = local_of(br.gj);
-        if (i != npos && j != npos)
-            st.bonds.push_back({static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), br.dx,
-                                br.dz, br.dlen});
+    const auto kept = [&](std::uint32_t i, std::uint32_t j) {
+        return src.own[i] && renumber[i] != no_place && renumber[j] != no_place;
+    };
+    const auto new_place = [&](std::uint64_t g) {
+        const auto it = std::lower_bound(global.begin(), global.end(), g);
+        return it != global.end() && *it == g ? static_cast<std::size_t>(it - global.begin())
+                                              : npos;
+    };
+    const auto place = [&](std::uint64_t gi, std::uint64_t gj, std::uint32_t &i, std::uint32_t &j) {
+        const std::size_t a = new_place(gi), b = new_place(gj);
+        i = static_cast<std::uint32_t>(a);
+        j = static_cast<std::uint32_t>(b);
+        return a != npos && b != npos;
+    };
+    const auto before = [](std::uint32_t i, std::uint32_t j, std::uint32_t a, std::uint32_t b) {
+        return i < a || (i == a && j < b);
+    };
+    {
+        std::size_t o = 0;
+        std::uint32_t oi = 0, oj = 0;
+        const auto next_other = [&] {
+            while (o < got_pairs.size() && !place(got_pairs[o].gi, got_pairs[o].gj, oi, oj))
+                ++o;
+        };
+        const auto take_other = [&] {
+            st.pairs.push_back({oi, oj, got_pairs[o].s});
+            if (rolling)
+                st.pair_rolling.push_back(got_pairs[o].rolling);
+            ++o;
+            next_other();
+        };
+        next_other();
+        for (std::size_t k = 0; k < s.pairs.size(); ++k) {
+            const PairContact &pc = s.pairs[k];
+            if (!kept(pc.i, pc.j))
+                continue;
+            const std::uint32_t i = renumber[pc.i], j = renumber[pc.j];
+            while (o < got_pairs.size() && before(oi, oj, i, j))
+                take_other();
+            st.pairs.push_back({i, j, pc.s});
+            if (rolling)
+                st.pair_rolling.push_back(s.pair_rolling[k]);
+        }
+        while (o < got_pairs.size())
+            take_other();
+    }
+    {
+        std::size_t o = 0;
+        std::uint32_t oi = 0, oj = 0;
+        const auto next_other = [&] {
+            while (o < got_bonds.size() && !place(got_bonds[o].gi, got_bonds[o].gj, oi, oj))
+                ++o;
+        };
+        const auto take_other = [&] {
+            const BondRecord &br = got_bonds[o++];
+            st.bonds.push_back({oi, oj, br.dx, br.dz, br.dlen});
+            next_other();
+        };
+        next_other();
+        for (const Bond &b : s.bonds) {
+            if (!kept(b.i, b.j))
+                continue;
+            const std::uint32_t i = renumber[b.i], j = renumber[b.j];
+            while (o < got_bonds.size() && before(oi, oj, i, j))
+                take_other();
+            st.bonds.push_back({i, j, b.dx, b.dz, b.dlen});
+        }
+        while (o < got_bonds.size())
+            take_other();
     }
     st.bonds_formed_count = st.bonds.size();
     got_pairs.clear();
     got_bonds.clear();
+    global_.swap(global);
+    own_.swap(own);
     local_.swap_in(st); // `st` keeps the state before, its memory for the next deal
     if (exchange)
         local_.rebuild_list();
