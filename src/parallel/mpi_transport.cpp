@@ -77,13 +77,12 @@ public:
         return from;
     }
 
-    std::vector<Bytes> gather(Bytes mine) override {
+    void gather(const Bytes &mine, std::vector<Bytes> &all) override {
         std::uint64_t size = mine.size();
         std::vector<std::uint64_t> sizes(static_cast<std::size_t>(size_));
         check(MPI_Gather(&size, 1, MPI_UINT64_T, sizes.data(), 1, MPI_UINT64_T, 0, MPI_COMM_WORLD),
               "a gather");
         std::vector<MPI_Request> reqs;
-        std::vector<Bytes> all;
         if (rank_ == 0) {
             all.resize(static_cast<std::size_t>(size_));
             for (int r = 1; r < size_; ++r) {
@@ -92,12 +91,12 @@ public:
                 post(b.data(), b.size(), r, true, reqs);
             }
             wait(reqs);
-            all[0] = std::move(mine);
+            all[0].assign(mine.begin(), mine.end());
         } else {
-            post(mine.data(), mine.size(), 0, false, reqs);
+            all.clear();
+            post(const_cast<char *>(mine.data()), mine.size(), 0, false, reqs);
             wait(reqs);
         }
-        return all;
     }
 
     void broadcast(Bytes &bytes) override {

@@ -108,6 +108,85 @@ double ghost_reach(const World &w) {
     return std::max(1.0, dcr1) * 2.0 * rmax + 2.0 * w.def().skin;
 }
 
+// What the records carry besides the disks' own arrays: rolling histories, reference
+// rotations.
+struct Extras {
+    bool rolling, walls_rolling, theta_ref;
+    static Extras of(const WorldStateView &s) {
+        return {!s.pair_rolling.empty(), !s.wall_rolling[0].empty(),
+                s.bonds_formed && s.bond_theta_ref.size() == s.particles.size()};
+    }
+};
+
+// Disk k of a state as a record, under its storage index in the whole world.
+DiskRecord record_of(const WorldStateView &s, std::size_t k, std::uint64_t global, Extras e) {
+    const auto &p = s.particles;
+    DiskRecord d{};
+    d.global = global;
+    d.id = p.id[k];
+    d.x = p.x[k], d.z = p.z[k], d.vx = p.vx[k], d.vz = p.vz[k];
+    d.theta = p.theta[k], d.omega = p.omega[k];
+    d.fx = p.fx[k], d.fz = p.fz[k], d.torque = p.torque[k];
+    d.r = p.r[k], d.m = p.m[k], d.inv_m = p.inv_m[k], d.inv_i = p.inv_i[k];
+    d.x0 = p.x0[k], d.z0 = p.z0[k];
+    d.x_ref = k < s.x_ref.size() ? s.x_ref[k] : p.x[k];
+    d.z_ref = k < s.z_ref.size() ? s.z_ref[k] : p.z[k];
+    for (std::size_t w = 0; w < wall_count; ++w) {
+        d.wall_s[w] = k < s.wall_s[w].size() ? s.wall_s[w][k] : 0.0;
+        d.wall_m[w] = e.walls_rolling ? s.wall_rolling[w][k] : 0.0;
+    }
+    d.theta_ref = e.theta_ref ? s.bond_theta_ref[k] : 0.0;
+    d.fixed = p.fixed[k], d.active = p.active[k], d.driven = p.driven[k];
+    d.material = p.material[k];
+    return d;
+}
+
+// A state's per-disk arrays sized for m disks (their memory kept), and its pairs and bonds
+// emptied.
+void size_state(WorldState &st, std::size_t m, Extras e) {
+    ParticleStore &q = st.particles;
+    for (auto *a : {&q.x, &q.z, &q.vx, &q.vz, &q.theta, &q.omega, &q.fx, &q.fz, &q.torque, &q.r,
+                    &q.m, &q.inv_m, &q.inv_i, &q.x0, &q.z0})
+        a->resize(m);
+    q.id.resize(m);
+    for (auto *a : {&q.fixed, &q.active, &q.driven, &q.material})
+        a->resize(m);
+    st.x_ref.resize(m);
+    st.z_ref.resize(m);
+    for (std::size_t w = 0; w < wall_count; ++w) {
+        st.wall_s[w].resize(m);
+        st.wall_rolling[w].resize(e.walls_rolling ? m : 0);
+    }
+    st.bond_theta_ref.resize(e.theta_ref ? m : 0);
+    st.pairs.clear();
+    st.pair_rolling.clear();
+    st.bonds.clear();
+    st.lost = 0;
+}
+
+// A record into disk k of a state sized by size_state.
+void place(WorldState &st, std::size_t k, const DiskRecord &d, Extras e) {
+    ParticleStore &q = st.particles;
+    q.id[k] = d.id;
+    q.x[k] = d.x, q.z[k] = d.z, q.vx[k] = d.vx, q.vz[k] = d.vz;
+    q.theta[k] = d.theta, q.omega[k] = d.omega;
+    q.fx[k] = d.fx, q.fz[k] = d.fz, q.torque[k] = d.torque;
+    q.r[k] = d.r, q.m[k] = d.m, q.inv_m[k] = d.inv_m, q.inv_i[k] = d.inv_i;
+    q.x0[k] = d.x0, q.z0[k] = d.z0;
+    q.fixed[k] = d.fixed, q.active[k] = d.active, q.driven[k] = d.driven;
+    q.material[k] = d.material;
+    st.x_ref[k] = d.x_ref;
+    st.z_ref[k] = d.z_ref;
+    for (std::size_t w = 0; w < wall_count; ++w) {
+        st.wall_s[w][k] = d.wall_s[w];
+        if (e.walls_rolling)
+            st.wall_rolling[w][k] = d.wall_m[w];
+    }
+    if (e.theta_ref)
+        st.bond_theta_ref[k] = d.theta_ref;
+    st.lost += d.active ? 0U : 1U;
+}
+
 } // namespace
 
 // A world's state to deal the disks from, with each disk's storage index in the whole world
@@ -131,7 +210,9 @@ struct Piece::Buffers {
     std::vector<std::uint32_t> renumber; // each disk's place after the deal, if kept
     std::vector<std::uint64_t> global;   // the piece's storage indices and owners after it
     std::vector<std::uint8_t> own;
-    WorldState spare; // the piece's state before the last deal
+    WorldState spare;       // the piece's state before the last deal
+    Bytes mine;             // a gather's message
+    std::vector<Bytes> all; // on rank 0, every rank's
 };
 
 Piece::Piece(const World &whole, Transport &transport)
@@ -221,9 +302,8 @@ void Piece::deal(const Source &src, bool exchange) {
             if (exchange || it->second == me)
                 f(it->second);
     };
-    const bool rolling = !s.pair_rolling.empty();
-    const bool walls_rolling = !s.wall_rolling[0].empty();
-    const bool theta_ref = s.bonds_formed && s.bond_theta_ref.size() == n;
+    const Extras extras = Extras::of(s);
+    const bool rolling = extras.rolling;
     auto &disks = bf.disks;
     auto &pairs = bf.pairs;
     auto &bonds = bf.bonds;
@@ -237,24 +317,7 @@ void Piece::deal(const Source &src, bool exchange) {
     }
     for (std::size_t k = 0; k < n; ++k)
         each_rank(k, [&](int r) {
-            DiskRecord d{};
-            d.global = src.global[k];
-            d.id = p.id[k];
-            d.x = p.x[k], d.z = p.z[k], d.vx = p.vx[k], d.vz = p.vz[k];
-            d.theta = p.theta[k], d.omega = p.omega[k];
-            d.fx = p.fx[k], d.fz = p.fz[k], d.torque = p.torque[k];
-            d.r = p.r[k], d.m = p.m[k], d.inv_m = p.inv_m[k], d.inv_i = p.inv_i[k];
-            d.x0 = p.x0[k], d.z0 = p.z0[k];
-            d.x_ref = k < s.x_ref.size() ? s.x_ref[k] : p.x[k];
-            d.z_ref = k < s.z_ref.size() ? s.z_ref[k] : p.z[k];
-            for (std::size_t w = 0; w < wall_count; ++w) {
-                d.wall_s[w] = k < s.wall_s[w].size() ? s.wall_s[w][k] : 0.0;
-                d.wall_m[w] = walls_rolling ? s.wall_rolling[w][k] : 0.0;
-            }
-            d.theta_ref = theta_ref ? s.bond_theta_ref[k] : 0.0;
-            d.fixed = p.fixed[k], d.active = p.active[k], d.driven = p.driven[k];
-            d.material = p.material[k];
-            disks[static_cast<std::size_t>(r)].push_back(d);
+            disks[static_cast<std::size_t>(r)].push_back(record_of(s, k, src.global[k], extras));
         });
     for (std::size_t k = 0; k < s.pairs.size(); ++k) {
         const PairContact &pc = s.pairs[k];
@@ -285,7 +348,10 @@ void Piece::deal(const Source &src, bool exchange) {
     auto &got_disks = bf.got_disks;
     auto &got_pairs = bf.got_pairs;
     auto &got_bonds = bf.got_bonds;
+    got_pairs.clear();
+    got_bonds.clear();
     const auto self = static_cast<std::size_t>(me);
+    got_disks.clear();
     got_disks.swap(disks[self]);
     if (exchange) {
         std::vector<Bytes> to(static_cast<std::size_t>(ranks));
@@ -314,24 +380,7 @@ void Piece::deal(const Source &src, bool exchange) {
     std::sort(order.begin(), order.end());
     // The local world, in the whole world's order.
     const std::size_t m = got_disks.size();
-    ParticleStore &q = st.particles;
-    for (auto *a : {&q.x, &q.z, &q.vx, &q.vz, &q.theta, &q.omega, &q.fx, &q.fz, &q.torque, &q.r,
-                    &q.m, &q.inv_m, &q.inv_i, &q.x0, &q.z0})
-        a->resize(m);
-    q.id.resize(m);
-    for (auto *a : {&q.fixed, &q.active, &q.driven, &q.material})
-        a->resize(m);
-    st.x_ref.resize(m);
-    st.z_ref.resize(m);
-    for (std::size_t w = 0; w < wall_count; ++w) {
-        st.wall_s[w].resize(m);
-        st.wall_rolling[w].resize(walls_rolling ? m : 0);
-    }
-    if (theta_ref)
-        st.bond_theta_ref.resize(m);
-    if (!theta_ref)
-        st.bond_theta_ref.clear();
-    st.lost = 0;
+    size_state(st, m, extras);
     // The new places' storage indices and owners (the source's, which `src` may be, are read
     // below: they are replaced at the end).
     auto &global = bf.global;
@@ -342,26 +391,9 @@ void Piece::deal(const Source &src, bool exchange) {
     for (std::size_t k = 0; k < m; ++k) {
         const DiskRecord &d = got_disks[order[k].second];
         global[k] = d.global;
-        q.id[k] = d.id;
-        q.x[k] = d.x, q.z[k] = d.z, q.vx[k] = d.vx, q.vz[k] = d.vz;
-        q.theta[k] = d.theta, q.omega[k] = d.omega;
-        q.fx[k] = d.fx, q.fz[k] = d.fz, q.torque[k] = d.torque;
-        q.r[k] = d.r, q.m[k] = d.m, q.inv_m[k] = d.inv_m, q.inv_i[k] = d.inv_i;
-        q.x0[k] = d.x0, q.z0[k] = d.z0;
-        q.fixed[k] = d.fixed, q.active[k] = d.active, q.driven[k] = d.driven;
-        q.material[k] = d.material;
-        st.x_ref[k] = d.x_ref;
-        st.z_ref[k] = d.z_ref;
-        for (std::size_t w = 0; w < wall_count; ++w) {
-            st.wall_s[w][k] = d.wall_s[w];
-            if (walls_rolling)
-                st.wall_rolling[w][k] = d.wall_m[w];
-        }
-        if (theta_ref)
-            st.bond_theta_ref[k] = d.theta_ref;
+        place(st, k, d, extras);
         own[k] = grid_.owner_of(d.x, d.z) == me ? 1 : 0;
         own_n_ += own[k];
-        st.lost += d.active ? 0U : 1U;
     }
     // The new place of each disk of the world dealt from that this rank holds after the deal
     // (both lists in storage order: one walk).
@@ -376,9 +408,6 @@ void Piece::deal(const Source &src, bool exchange) {
     got_disks.clear();
     // The pairs and bonds whose two disks this rank holds, in the whole world's order: its
     // own, from its world (renumbered, in order), merged with the others' (sorted).
-    st.pairs.clear();
-    st.pair_rolling.clear();
-    st.bonds.clear();
     std::sort(got_pairs.begin(), got_pairs.end(), by_pair<PairRecord>);
     std::sort(got_bonds.begin(), got_bonds.end(), by_pair<BondRecord>);
     const auto kept = [&](std::uint32_t i, std::uint32_t j) {
@@ -586,41 +615,25 @@ bool Piece::any_blowup() {
 
 void Piece::gather(World &whole, std::vector<CrackEvent> &cracks, bool everywhere) {
     const WorldStateView s = local_.state();
-    const auto &p = s.particles;
-    const bool rolling = !s.pair_rolling.empty();
-    const bool walls_rolling = !s.wall_rolling[0].empty();
-    const bool theta_ref = s.bonds_formed && s.bond_theta_ref.size() == p.size();
-    std::vector<DiskRecord> disks;
-    disks.reserve(own_n_);
-    for (std::size_t k = 0; k < p.size(); ++k) {
-        if (!own_[k])
-            continue;
-        DiskRecord d{};
-        d.global = global_[k];
-        d.id = p.id[k];
-        d.x = p.x[k], d.z = p.z[k], d.vx = p.vx[k], d.vz = p.vz[k];
-        d.theta = p.theta[k], d.omega = p.omega[k];
-        d.fx = p.fx[k], d.fz = p.fz[k], d.torque = p.torque[k];
-        d.r = p.r[k], d.m = p.m[k], d.inv_m = p.inv_m[k], d.inv_i = p.inv_i[k];
-        d.x0 = p.x0[k], d.z0 = p.z0[k];
-        d.x_ref = s.x_ref[k], d.z_ref = s.z_ref[k];
-        for (std::size_t w = 0; w < wall_count; ++w) {
-            d.wall_s[w] = s.wall_s[w][k];
-            d.wall_m[w] = walls_rolling ? s.wall_rolling[w][k] : 0.0;
-        }
-        d.theta_ref = theta_ref ? s.bond_theta_ref[k] : 0.0;
-        d.fixed = p.fixed[k], d.active = p.active[k], d.driven = p.driven[k];
-        d.material = p.material[k];
-        disks.push_back(d);
-    }
-    std::vector<PairRecord> pairs;
+    const Extras extras = Extras::of(s);
+    Buffers &bf = *buf_;
+    // This rank's own disks, the pairs and bonds of which they are the first disk, and its
+    // crack events, into kept buffers.
+    auto &disks = bf.got_disks;
+    auto &pairs = bf.got_pairs;
+    auto &bonds = bf.got_bonds;
+    disks.clear();
+    pairs.clear();
+    bonds.clear();
+    for (std::size_t k = 0; k < s.particles.size(); ++k)
+        if (own_[k])
+            disks.push_back(record_of(s, k, global_[k], extras));
     for (std::size_t k = 0; k < s.pairs.size(); ++k) {
         const PairContact &pc = s.pairs[k];
         if (own_[pc.i])
             pairs.push_back(
-                {global_[pc.i], global_[pc.j], pc.s, rolling ? s.pair_rolling[k] : 0.0});
+                {global_[pc.i], global_[pc.j], pc.s, extras.rolling ? s.pair_rolling[k] : 0.0});
     }
-    std::vector<BondRecord> bonds;
     for (const Bond &b : s.bonds)
         if (own_[b.i])
             bonds.push_back({global_[b.i], global_[b.j], b.dx, b.dz, b.dlen});
@@ -632,14 +645,17 @@ void Piece::gather(World &whole, std::vector<CrackEvent> &cracks, bool everywher
     for (std::size_t k = 0; k < breaks_.size(); ++k)
         breaks_[k] += breaks_here_[k];
     breaks_here_ = {};
-    Bytes mine;
+    Bytes &mine = bf.mine;
+    mine.clear();
     put_all(mine, disks);
     put_all(mine, pairs);
     put_all(mine, bonds);
     put_all(mine, events);
     disks.clear();
-    disks.shrink_to_fit();
-    std::vector<Bytes> all = t_.gather(std::move(mine));
+    pairs.clear();
+    bonds.clear();
+    std::vector<Bytes> &all = bf.all;
+    t_.gather(mine, all);
     if (everywhere) { // rank 0's list of every rank's bytes, to all
         Bytes joined;
         for (const Bytes &b : all) {
@@ -656,73 +672,44 @@ void Piece::gather(World &whole, std::vector<CrackEvent> &cracks, bool everywher
         whole.take_clock(local_);
         return;
     }
-    std::vector<PairRecord> got_pairs;
-    std::vector<BondRecord> got_bonds;
-    std::vector<EventRecord> got_events;
+    // The whole world's arrays taken out of it, filled and given back (their memory kept).
     WorldState st;
-    ParticleStore &q = st.particles;
+    st.bonds_formed = whole.bonds().formed();
+    whole.swap_in(st);
     const std::size_t n = whole_n_;
-    for (auto *a : {&q.x, &q.z, &q.vx, &q.vz, &q.theta, &q.omega, &q.fx, &q.fz, &q.torque, &q.r,
-                    &q.m, &q.inv_m, &q.inv_i, &q.x0, &q.z0})
-        a->resize(n);
-    q.id.resize(n);
-    for (auto *a : {&q.fixed, &q.active, &q.driven, &q.material})
-        a->resize(n);
-    st.x_ref.resize(n);
-    st.z_ref.resize(n);
-    for (std::size_t w = 0; w < wall_count; ++w) {
-        st.wall_s[w].resize(n);
-        st.wall_rolling[w].resize(walls_rolling ? n : 0);
-    }
-    if (theta_ref)
-        st.bond_theta_ref.resize(n);
+    size_state(st, n, extras);
+    std::vector<EventRecord> got_events;
     std::size_t placed = 0;
     for (const Bytes &b : all) {
         Reader in(b);
-        std::vector<DiskRecord> ds;
-        in.get_all(ds);
-        for (const DiskRecord &d : ds) {
-            const auto k = static_cast<std::size_t>(d.global);
-            if (k >= n)
-                throw std::logic_error("parallel: a disk beyond the whole world");
-            q.id[k] = d.id;
-            q.x[k] = d.x, q.z[k] = d.z, q.vx[k] = d.vx, q.vz[k] = d.vz;
-            q.theta[k] = d.theta, q.omega[k] = d.omega;
-            q.fx[k] = d.fx, q.fz[k] = d.fz, q.torque[k] = d.torque;
-            q.r[k] = d.r, q.m[k] = d.m, q.inv_m[k] = d.inv_m, q.inv_i[k] = d.inv_i;
-            q.x0[k] = d.x0, q.z0[k] = d.z0;
-            q.fixed[k] = d.fixed, q.active[k] = d.active, q.driven[k] = d.driven;
-            q.material[k] = d.material;
-            st.x_ref[k] = d.x_ref;
-            st.z_ref[k] = d.z_ref;
-            for (std::size_t w = 0; w < wall_count; ++w) {
-                st.wall_s[w][k] = d.wall_s[w];
-                if (walls_rolling)
-                    st.wall_rolling[w][k] = d.wall_m[w];
-            }
-            if (theta_ref)
-                st.bond_theta_ref[k] = d.theta_ref;
-            st.lost += d.active ? 0U : 1U;
-        }
-        placed += ds.size();
-        in.get_all(got_pairs);
-        in.get_all(got_bonds);
+        in.get_all(disks);
+        in.get_all(pairs);
+        in.get_all(bonds);
         in.get_all(got_events);
+        for (const DiskRecord &d : disks) {
+            if (d.global >= n)
+                throw std::logic_error("parallel: a disk beyond the whole world");
+            place(st, static_cast<std::size_t>(d.global), d, extras);
+        }
+        placed += disks.size();
+        disks.clear();
     }
     if (placed != n)
         throw std::logic_error("parallel: the pieces do not make the whole world (" +
                                std::to_string(placed) + " of " + std::to_string(n) + " disks)");
-    std::sort(got_pairs.begin(), got_pairs.end(), by_pair<PairRecord>);
-    for (const PairRecord &pr : got_pairs) {
+    std::sort(pairs.begin(), pairs.end(), by_pair<PairRecord>);
+    for (const PairRecord &pr : pairs) {
         st.pairs.push_back(
             {static_cast<std::uint32_t>(pr.gi), static_cast<std::uint32_t>(pr.gj), pr.s});
-        if (rolling)
+        if (extras.rolling)
             st.pair_rolling.push_back(pr.rolling);
     }
-    std::sort(got_bonds.begin(), got_bonds.end(), by_pair<BondRecord>);
-    for (const BondRecord &br : got_bonds)
+    std::sort(bonds.begin(), bonds.end(), by_pair<BondRecord>);
+    for (const BondRecord &br : bonds)
         st.bonds.push_back({static_cast<std::uint32_t>(br.gi), static_cast<std::uint32_t>(br.gj),
                             br.dx, br.dz, br.dlen});
+    pairs.clear();
+    bonds.clear();
     std::sort(got_events.begin(), got_events.end(), [](const EventRecord &a, const EventRecord &b) {
         return a.step != b.step ? a.step < b.step : by_pair(a, b);
     });
@@ -735,7 +722,7 @@ void Piece::gather(World &whole, std::vector<CrackEvent> &cracks, bool everywher
     st.bonds_formed_count = formed_;
     st.breaks = {breaks_[0], breaks_[1], breaks_[2]};
     st.bonds_breakable = s.bonds_breakable;
-    whole.restore(std::move(st));
+    whole.swap_in(st);
     whole.take_clock(local_);
 }
 
@@ -751,7 +738,8 @@ void Piece::gather_disks(std::span<const std::size_t> disks, World &whole) {
     }
     Bytes b;
     put_all(b, mine);
-    const std::vector<Bytes> all = t_.gather(std::move(b));
+    std::vector<Bytes> all;
+    t_.gather(b, all);
     whole.take_clock(local_); // on every rank: the run's schedule reads the whole world's clock
     if (t_.rank() != 0)
         return;

@@ -28,8 +28,9 @@ public:
     // to[r] sent to each rank r (to[rank()] handed over without a message); returns what
     // each rank sent to this one, by rank.
     virtual std::vector<Bytes> all_to_all(std::vector<Bytes> to) = 0;
-    // Each rank's bytes, by rank, on rank 0 (an empty list elsewhere).
-    virtual std::vector<Bytes> gather(Bytes mine) = 0;
+    // Each rank's bytes, by rank, into `all` on rank 0 (its buffers' memory kept; emptied
+    // elsewhere).
+    virtual void gather(const Bytes &mine, std::vector<Bytes> &all) = 0;
     // Rank 0's bytes on every rank (`bytes` replaced elsewhere).
     virtual void broadcast(Bytes &bytes) = 0;
 
