@@ -220,10 +220,6 @@ Piece::Piece(const World &whole, Transport &transport)
     const auto &p = whole.particles;
     whole_n_ = p.size();
     reach_ = ghost_reach(whole);
-    ids_.resize(whole_n_);
-    for (std::size_t k = 0; k < whole_n_; ++k)
-        ids_[k] = {p.id[k], k};
-    std::sort(ids_.begin(), ids_.end());
     bonds_formed_ = whole.bonds().formed();
     formed_ = whole.bonds().formed_count();
     const auto &b = whole.bonds().break_counts();
@@ -250,10 +246,10 @@ std::size_t Piece::local_of(std::uint64_t global) const {
 }
 
 std::uint64_t Piece::global_of_id(std::int64_t id) const {
-    const auto it = std::lower_bound(ids_.begin(), ids_.end(), std::pair{id, std::uint64_t{0}});
+    const auto it = std::lower_bound(ids_.begin(), ids_.end(), std::pair{id, std::uint32_t{0}});
     if (it == ids_.end() || it->first != id)
-        throw std::logic_error("parallel: a crack event names a disk of no id");
-    return it->second;
+        throw std::logic_error("parallel: a crack event names a disk this rank does not hold");
+    return global_[it->second];
 }
 
 // The disks dealt from `src`: new cuts; each own disk sent to the rank whose slab holds it,
@@ -485,6 +481,11 @@ void Piece::deal(const Source &src, bool exchange) {
     got_bonds.clear();
     global_.swap(global);
     own_.swap(own);
+    // The ids of the disks held, for the crack events (which name disks by id).
+    ids_.resize(m);
+    for (std::size_t k = 0; k < m; ++k)
+        ids_[k] = {st.particles.id[k], static_cast<std::uint32_t>(k)};
+    std::sort(ids_.begin(), ids_.end());
     local_.swap_in(st); // `st` keeps the state before, its memory for the next deal
     if (exchange)
         local_.rebuild_list();

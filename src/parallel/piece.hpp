@@ -87,8 +87,8 @@ private:
     std::vector<std::uint64_t> global_; // each local disk's storage index in the whole world
     std::vector<std::uint8_t> own_;     // 1: this piece's own disk
     std::size_t own_n_ = 0;
-    // The whole world's (id, storage index), sorted by id: crack events name disks by id.
-    std::vector<std::pair<std::int64_t, std::uint64_t>> ids_;
+    // The (id, place) of the disks held, sorted by id: crack events name disks by id.
+    std::vector<std::pair<std::int64_t, std::uint32_t>> ids_;
     // The ghosts' updates: the own disks each peer holds as ghosts, and the ghosts each peer
     // owns, both in storage order, with their buffers.
     struct Link {
