@@ -21,6 +21,9 @@ fail() {
 command -v mpirun >/dev/null || fail "no mpirun (make test installs openmpi-bin)"
 # OpenMPI's own allocations are not ours to check under the sanitizers' leak checker.
 export ASAN_OPTIONS="${ASAN_OPTIONS:+$ASAN_OPTIONS:}detect_leaks=0"
+# Shared memory between the ranks without the kernel's cross-process copies, which a
+# container may forbid (ptrace); the tests' messages are small.
+export OMPI_MCA_btl_vader_single_copy_mechanism=none
 mpi() { # mpi NP ARGS...: mdem ARGS on NP ranks, one thread each unless OMP_NUM_THREADS says
     local np=$1
     shift
