@@ -18,7 +18,7 @@ add_executable(mdem_step_benchmark step_benchmark.cpp)
 target_link_libraries(mdem_step_benchmark PRIVATE mdem_bench_packing benchmark::benchmark
                       mdem_warnings)
 
-add_executable(mdem_bench_case export_lammps.cpp frame_stall.cpp)
+add_executable(mdem_bench_case export_lammps.cpp frame_stall.cpp time_steps.cpp)
 target_link_libraries(mdem_bench_case PRIVATE mdem_bench_packing CLI11::CLI11 nlohmann_json::nlohmann_json
                       Threads::Threads mdem_warnings)
 target_include_directories(mdem_bench_case PRIVATE ${CMAKE_BINARY_DIR}/generated)

@@ -48,6 +48,26 @@ out=$("$tool" frames --packing "$cliff" --width 10 --steps 20 --every 10 --out "
 python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["frames"] == 3 and len(d["stalls_s"]) == 3 and d["finished"]' "$out" \
     || fail "frames: $out"
 [ -s "$work/fr/snapshots/particles_000002.vtp" ] || fail "frames wrote no third frame"
+# Across two processes (mpirun, when there is one): the same kinetic energy, to the bit, as
+# one process, each rank's exchange reported; a subcommand other than `time` refused.
+if command -v mpirun > /dev/null; then
+    mpi=(mpirun --oversubscribe --allow-run-as-root -np 2)
+    one=$("$tool" time --packing "$cliff" --width 10 --kind bonded --steps 40) || fail "time failed"
+    two=$("${mpi[@]}" "$tool" time --packing "$cliff" --width 10 --kind bonded --steps 40) ||
+        fail "time on 2 ranks failed: $two"
+    python3 -c 'import json,sys
+a, b = json.loads(sys.argv[1]), json.loads(sys.argv[2])
+assert b["ranks"] == 2 and "ranks" not in a, (a, b)
+for k in ("disks", "kinetic_energy", "max_speed", "breaks", "rebuilds", "pairs_per_disk", "bonds_per_disk"):
+    assert a[k] == b[k], (k, a[k], b[k])
+r = b["per_rank"]
+assert sum(r["own"]) >= a["disks"], r["own"]  # and the floor of fixed disks
+assert len(r["ghosts"]) == 2 and min(r["ghosts"]) > 0 and min(r["ghost_messages_per_step"]) == 1, r
+assert r["collectives_per_step"] == [1.0, 1.0], r' "$one" "$two" || fail "2 ranks differ from 1: $one / $two"
+    out=$("${mpi[@]}" "$tool" host 2>&1); rc=$?
+    [ $rc -eq 2 ] && grep -qF "only \`time\` runs across processes" <<<"$out" ||
+        fail "host under mpirun: exit code $rc: $out"
+fi
 # The host's speed: both figures there and positive.
 out=$("$tool" host) || fail "host failed"
 python3 -c 'import json,sys; d=json.loads(sys.argv[1]); assert d["multiply_adds_g_per_s"] > 0 and d["copy_gb_per_s"] > 0' "$out" \

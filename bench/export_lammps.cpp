@@ -56,13 +56,14 @@
 //     unbonded LAMMPS granular, the closest it runs here.
 #include "frame_stall.hpp"
 #include "packing.hpp"
+#include "time_steps.hpp"
 
 #include "core/simd.hpp"
 #include "core/threads.hpp"
 #include "io/assembly_csv.hpp"
 #include "io/atomic_file.hpp"
 #include "mdem/version.hpp"
-#include "run/simulation_impl.hpp"
+#include "parallel/transport.hpp"
 #include "scenario/builder.hpp"
 
 #include <CLI/CLI.hpp>
@@ -78,7 +79,6 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
-#include <ctime>
 #include <filesystem>
 #include <iostream>
 #include <numbers>
@@ -216,67 +216,6 @@ int prepare(const TiledPacking &p, const fs::path &out) {
     return 0;
 }
 
-int time_steps(const TiledPacking &p, const std::string &kind_s, std::uint64_t steps, bool profile,
-               std::uint64_t after, double rolling_friction) {
-    const StepKind kind = kind_s == "bonded" ? StepKind::bonded : StepKind::unbonded;
-    Simulation sim = make_simulation(kind, p, rolling_friction);
-    World &w = world_of(sim);
-    sim.step(after);
-    w.profiling = profile;
-    const std::size_t n = mobile(w);
-    const auto rebuilds0 = w.neighbours().rebuilds();
-    const auto stolen0 = w.stolen_chunks();
-    const std::clock_t c0 = std::clock();
-    const auto t0 = std::chrono::steady_clock::now();
-    sim.step(steps);
-    const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
-    std::size_t touching = 0;
-    for (const auto &pc : w.neighbours().pairs()) {
-        const double dx = w.particles.x[pc.j] - w.particles.x[pc.i];
-        const double dz = w.particles.z[pc.j] - w.particles.z[pc.i];
-        const double rs = w.particles.r[pc.i] + w.particles.r[pc.j];
-        touching += (dx * dx + dz * dz < rs * rs) ? 1U : 0U;
-    }
-    nlohmann::ordered_json j;
-    j["code"] = "mdem";
-    j["kind"] = kind_name(kind);
-    j["rolling_friction"] = rolling_friction;
-    j["disks"] = n;
-    j["steps"] = steps;
-    j["after"] = after;
-    j["seconds"] = sec;
-    j["cpu_use"] = cpu / std::max(sec, 1e-12); // below 1: the core was shared
-    j["avx2"] = avx2_in_use();                 // the vectorised loops' AVX2 versions
-    j["particle_steps_per_second"] =
-        static_cast<double>(n) * static_cast<double>(steps) / std::max(sec, 1e-12);
-    j["ns_per_particle_step"] = 1e9 * sec / (static_cast<double>(n) * static_cast<double>(steps));
-    j["rebuilds"] = w.neighbours().rebuilds() - rebuilds0;
-    // Chunks of disks a thread took over from a slower one (core/chunk_queue.hpp), a step.
-    j["stolen_chunks_per_step"] = static_cast<double>(w.stolen_chunks() - stolen0) /
-                                  static_cast<double>(std::max<std::uint64_t>(steps, 1));
-    j["breaks"] = w.bonds().tension_breaks() + w.bonds().shear_breaks();
-    j["bonds_per_disk"] = static_cast<double>(w.bonds().bonds().size()) / static_cast<double>(n);
-    j["pairs_per_disk"] =
-        static_cast<double>(w.neighbours().pairs().size()) / static_cast<double>(n);
-    j["disk_contacts_per_disk"] = static_cast<double>(touching) / static_cast<double>(n);
-    j["max_speed"] = w.max_speed();
-    double ke = 0.0; // translational, as LAMMPS's compute ke
-    for (std::size_t i = 0; i < w.particles.size(); ++i)
-        if (!w.particles.fixed[i])
-            ke += 0.5 * w.particles.m[i] *
-                  (w.particles.vx[i] * w.particles.vx[i] + w.particles.vz[i] * w.particles.vz[i]);
-    j["kinetic_energy"] = ke;
-    if (profile) {
-        nlohmann::ordered_json st;
-        for (std::size_t i = 0; i < StageProfile::count; ++i)
-            st[StageProfile::names[i]] = w.profile().seconds()[i];
-        j["stage_seconds"] = st;
-    }
-    std::cout << j.dump() << "\n";
-    return 0;
-}
-
 // Pins the calling thread to one core.
 void pin_to(int core) {
     cpu_set_t set;
@@ -407,6 +346,8 @@ int host_speed() {
 } // namespace
 
 int main(int argc, char **argv) {
+    // Started by mpirun on more than one process: `time` steps the world cut among them.
+    const ProcessGroup processes(argc, argv);
     CLI::App cli{"mdem_bench_case: the benchmark packing for the LAMMPS comparison, and mdem's "
                  "timing on it (bench/compare_lammps.sh)",
                  "mdem_bench_case"};
@@ -485,6 +426,13 @@ int main(int argc, char **argv) {
     } catch (const CLI::ParseError &e) {
         return cli.exit(e) == 0 ? 0 : 2;
     }
+    Transport *ranks = process_transport();
+    if (ranks && !tim->parsed()) {
+        if (ranks->rank() == 0)
+            std::cerr << "mdem_bench_case: error: only `time` runs across processes (mpirun); "
+                         "run the others as one process\n";
+        return 2;
+    }
     const bool with_packing = prep->parsed() || tim->parsed() || fr->parsed();
     if (with_packing && disks == 0 && packing.empty()) {
         std::cerr << "mdem_bench_case: error: give --disks N or --packing FILE\n";
@@ -493,6 +441,20 @@ int main(int argc, char **argv) {
     // The packing's file and width are input: their errors are the user's (exit code 2).
     TiledPacking p;
     if (with_packing) {
+        // Across processes the strip is deposited (when its file is not there yet) by rank 0
+        // alone, the others waiting; then each reads it.
+        if (ranks && packing.empty()) {
+            bool failed = false;
+            if (ranks->rank() == 0)
+                try {
+                    bench_tile();
+                } catch (const std::exception &e) {
+                    std::cerr << "mdem_bench_case: error: " << e.what() << "\n";
+                    failed = true;
+                }
+            if (ranks->any(failed))
+                return 1;
+        }
         try {
             p = packing.empty() ? bench_packing(disks) : file_packing(packing, width);
         } catch (const std::exception &e) {
@@ -523,7 +485,9 @@ int main(int argc, char **argv) {
         }
         if (portable)
             use_avx2(false);
-        return time_steps(p, kind, steps, profile, after, rolling_friction);
+        const TimeOptions o{kind == "bonded" ? StepKind::bonded : StepKind::unbonded, steps, after,
+                            profile, rolling_friction};
+        return time_steps(p, o);
     } catch (const BuildError &e) {
         // The scenario refused the disks (a dt above their stability limit): for a packing
         // file, the user's input.
@@ -531,6 +495,8 @@ int main(int argc, char **argv) {
         return packing.empty() ? 1 : 2;
     } catch (const std::exception &e) {
         std::cerr << "mdem_bench_case: error: " << e.what() << "\n";
+        if (ranks) // the others may wait on this one: all of them taken down
+            ProcessGroup::abort(1);
         return 1;
     }
 }
