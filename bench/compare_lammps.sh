@@ -8,13 +8,15 @@
 # right wall removed at t = 0: bench/export_lammps.cpp says how each is matched), then runs
 # the same number of steps in both codes and prints particle-steps per second and the ratio.
 # LAMMPS runs on 1 process (pinned to the same core as mdem) and on 2 MPI processes; mdem on 1
-# thread (pinned, OMP_NUM_THREADS=1) and on 2 OpenMP threads (OMP_NUM_THREADS=2;
-# MDEM_THREADS_ROWS=0 skips them). The bonded mdem step is compared with
+# thread (pinned, OMP_NUM_THREADS=1), on 2 OpenMP threads (OMP_NUM_THREADS=2;
+# MDEM_THREADS_ROWS=0 skips them) and on 2 MPI ranks of one thread each (mpirun --bind-to core,
+# the world cut in two slabs: bench/README.md, "Across processes (MPI)"; MDEM_RANKS_ROWS=0
+# skips them). The bonded mdem step is compared with
 # unbonded LAMMPS granular, the closest LAMMPS runs here (its granular styles have no
 # breakable bond of the paper's kind).
 #
-# Runs alternate (mdem bonded, mdem unbonded, LAMMPS 1 process, LAMMPS 2 processes), ROUNDS
-# times; medians are reported. Writes bench/results/lammps.md and lammps.json.
+# Runs alternate (mdem bonded, mdem unbonded, each on 1 thread, 2 threads and 2 ranks; LAMMPS
+# 1 process, LAMMPS 2 processes), ROUNDS times; medians are reported. Writes bench/results/lammps.md and lammps.json.
 #
 # Usage: bench/compare_lammps.sh [BUILD_DIR]        (default build/release)
 # Environment: ROUNDS (default 3), MDEM_BENCH_CORE (default 1), MDEM_BENCH_RESULTS (default
@@ -138,6 +140,10 @@ for c in $cases; do
                 out="$(OMP_NUM_THREADS=2 "$tool" time "${sel[@]}" --kind "$kind" --steps "$steps")"
                 python3 -c 'import json,sys; d=json.loads(sys.argv[1]); d["processes"]=2; print(json.dumps(d))' "$out" >> "$raw"
             fi
+            if [ "$cores" -gt 1 ] && [ "${MDEM_RANKS_ROWS:-1}" = 1 ]; then
+                out="$(OMP_NUM_THREADS=1 mpirun "${mpirun_args[@]}" --bind-to core "$tool" time "${sel[@]}" --kind "$kind" --steps "$steps")"
+                python3 -c 'import json,sys; d=json.loads(sys.argv[1]); d["processes"]=2; d["how"]="ranks"; print(json.dumps(d))' "$out" >> "$raw"
+            fi
         done
         run_lammps "$dir" "$steps" 1 "$n"
         if [ "$cores" -gt 1 ]; then
@@ -163,7 +169,9 @@ rows = [r for r in rows if r["code"] != "roundtrip"]
 cpu = next((l.split(":", 1)[1].strip() for l in open("/proc/cpuinfo") if l.startswith("model name")), "unknown")
 groups = {}
 for r in rows:
-    groups.setdefault((r["disks"], r["code"], r["kind"], r["processes"]), []).append(r)
+    # mdem on several processors: OpenMP threads, or MPI ranks ("how": "ranks"); LAMMPS: ranks
+    r.setdefault("how", "ranks" if r["code"] == "lammps" or r["processes"] == 1 else "threads")
+    groups.setdefault((r["disks"], r["code"], r["kind"], r["processes"], r["how"]), []).append(r)
 med = {k: statistics.median(x["particle_steps_per_second"] for x in v) for k, v in groups.items()}
 best = {k: max(x["particle_steps_per_second"] for x in v) for k, v in groups.items()}
 L = ["# mdem and LAMMPS granular on the same packing", "",
@@ -179,15 +187,15 @@ L = ["# mdem and LAMMPS granular on the same packing", "",
      "- CPU use: CPU time / wall time of the run, per process (LAMMPS's own figure); below 100 % the cores were",
      "  shared with other work and the rate is low by about that factor (MPI ranks suffer most: they wait on each other)",
      "- LAMMPS granular has no breakable bond of the paper's kind: the bonded mdem step (case b) is compared",
-     "  with unbonded LAMMPS granular, the closest it runs here; mdem's rows: 1 thread pinned, and 2 OpenMP",
-     "  threads; LAMMPS: 1 and 2 MPI processes",
+     "  with unbonded LAMMPS granular, the closest it runs here; mdem's rows: 1 thread pinned, 2 OpenMP",
+     "  threads, and 2 MPI ranks of one thread (`mpirun --bind-to core`); LAMMPS: 1 and 2 MPI processes",
      "",
      "| code | step | disks | steps | processes / threads | particle-steps/s (median) | ns/particle-step | best | CPU use | ratio mdem/LAMMPS (medians) | neighbour builds | translational KE at the end (J/m) |",
      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
 for n in sorted({k[0] for k in groups}):
-    lam = {p: med.get((n, "lammps", "unbonded", p)) for p in (1, 2)}
-    for key in sorted((k for k in groups if k[0] == n), key=lambda k: (k[1] != "mdem", k[2], k[3])):
-        _, code, kind, procs = key
+    lam = {p: med.get((n, "lammps", "unbonded", p, "ranks")) for p in (1, 2)}
+    for key in sorted((k for k in groups if k[0] == n), key=lambda k: (k[1] != "mdem", k[2], k[3], k[4])):
+        _, code, kind, procs, how = key
         v = med[key]
         g = groups[key]
         steps = g[0]["steps"]
@@ -199,6 +207,7 @@ for n in sorted({k[0] for k in groups}):
         else:
             ratio = "-"
         label = f"{kind} (case {'b' if kind == 'bonded' else 'a'})" if code == "mdem" else "granular, unbonded"
+        procs = f"{procs} {how}" if procs > 1 else procs
         L.append(f"| {code} | {label} | {n:,} | {steps} | {procs} | {v/1e6:.2f} M | {1e9/v:.1f} | "
                  f"{best[key]/1e6:.2f} M | {100*cpu:.0f} % | {ratio} | {builds:.0f} | {ke:.0f} |")
 L.append("")
@@ -212,7 +221,8 @@ if trips:
         rt = [t for t in trips if t["disks"] == n]
         def per_round(kind, procs):
             return [x["particle_steps_per_second"] for x in rows
-                    if x["code"] == "mdem" and x["disks"] == n and x["kind"] == kind and x["processes"] == procs]
+                    if x["code"] == "mdem" and x["disks"] == n and x["kind"] == kind and x["processes"] == procs
+                    and (procs == 1 or x["how"] == "threads")]
         b1, b2, u1, u2 = per_round("bonded", 1), per_round("bonded", 2), per_round("unbonded", 1), per_round("unbonded", 2)
         for i, t in enumerate(rt):
             rb = f"{b2[i] / b1[i]:.2f}x" if i < min(len(b1), len(b2)) else "-"
