@@ -14,7 +14,9 @@
 //       the window contained (neighbour rebuilds, breaks, contacts and bonds per disk);
 //       --portable: the vectorised loops' portable versions even where AVX2 is
 //       (core/simd.hpp), as on an x86-64 processor without it; --rolling-friction: with
-//       the rolling resistance of contact.rolling_friction = MU_R;
+//       the rolling resistance of contact.rolling_friction = MU_R; under mpirun (more than one
+//       process) the world cut among the ranks, the line printed by rank 0 with each rank's
+//       exchange (time_steps.hpp), the only subcommand that runs there;
 //   mdem_bench_case tile
 //       makes the benchmark's strip if it is not made yet (packing.hpp: deposited once, on
 //       all threads, about half a minute on two cores) and prints its file's path;
