@@ -155,7 +155,8 @@ done
 if [ -n "$packing_file" ]; then
     cp "$work/file/in.lammps" "$results/lammps_in_packing.lammps"
 else
-    cp "$work/20000/in.lammps" "$results/lammps_in_20000.lammps" 2>/dev/null || true
+    # the 2e4 case's input, when this run had that case (not one left by an earlier run)
+    case " $cases " in *" 20000:"*) cp "$work/20000/in.lammps" "$results/lammps_in_20000.lammps" ;; esac
 fi
 
 python3 - "$raw" "$results" "$started" "$load_before" "$lmp_version" "$core" "$rounds" \

@@ -177,31 +177,19 @@ double reduction_seconds(Transport &t) {
     return seconds_since(t0) / n;
 }
 
-int time_on_ranks(Simulation &sim, const TimeOptions &o, Transport &t) {
-    Simulation::Impl &m = Simulation::Access::impl(sim);
-    Piece &piece = *m.piece;
-    sim.step(o.after);
-    m.sync(); // the whole world at the window's start, on rank 0: its mobile disks
-    const std::size_t n = world_of(sim).particles.mobile_count();
-    World &local = piece.world();
-    local.profiling = o.profile;
-    const PieceTraffic before = piece.traffic();
-    const auto stolen0 = local.stolen_chunks();
-    TimedExchange timed(piece);
-    t.any(false); // every rank at the start before the clock
-    const std::clock_t c0 = std::clock();
-    const auto t0 = Clock::now();
-    sim.step(o.steps);
-    t.any(false); // and every rank through the window before it stops
-    const double sec = seconds_since(t0);
-    const double cpu = cpu_seconds_since(c0);
+// This rank's figures of the window that began at `before` (rank_fields, then the stage
+// seconds).
+std::array<double, rank_values> rank_figures(const Piece &piece, const PieceTraffic &before,
+                                             std::uint64_t stolen0, const TimedExchange &timed,
+                                             std::uint64_t window, double cpu_use) {
     const PieceTraffic &after = piece.traffic();
-    const double steps = static_cast<double>(std::max<std::uint64_t>(o.steps, 1));
+    const World &local = piece.world();
+    const double steps = static_cast<double>(std::max<std::uint64_t>(window, 1));
     const auto own = static_cast<double>(piece.own_count());
     const auto ghosts = static_cast<double>(piece.ghost_count());
     const auto deals = static_cast<double>(after.deals - before.deals);
     const auto deal_bytes = static_cast<double>(after.deal_bytes - before.deal_bytes);
-    std::array<double, rank_values> mine = {
+    std::array<double, rank_values> v = {
         own,
         ghosts,
         ghosts / std::max(own, 1.0),
@@ -211,19 +199,21 @@ int time_on_ranks(Simulation &sim, const TimeOptions &o, Transport &t) {
         deal_bytes / steps,
         deal_bytes / std::max(deals, 1.0),
         static_cast<double>(after.collectives - before.collectives) / steps,
-        cpu / std::max(sec, 1e-12),
+        cpu_use,
         timed.skin_test,
         timed.deal,
         timed.ghost_update,
         static_cast<double>(local.stolen_chunks() - stolen0) / steps,
     };
     for (std::size_t i = 0; i < StageProfile::count; ++i)
-        mine[rank_fields.size() + i] = local.profile().seconds()[i];
-    const double reduction = reduction_seconds(t);
-    const std::vector<Bytes> all = t.gather(as_bytes(mine));
-    m.sync();
-    if (t.rank() != 0)
-        return 0;
+        v[rank_fields.size() + i] = local.profile().seconds()[i];
+    return v;
+}
+
+// On rank 0: the JSON line of the window, from the whole world gathered there and each
+// rank's figures (`all`, by rank).
+void print_ranks(const TimeOptions &o, const World &whole, std::size_t n, double sec,
+                 std::uint64_t rebuilds, const std::vector<Bytes> &all, double reduction) {
     std::vector<std::array<double, rank_values>> ranks;
     for (const Bytes &b : all)
         ranks.push_back(from_bytes(b));
@@ -233,22 +223,20 @@ int time_on_ranks(Simulation &sim, const TimeOptions &o, Transport &t) {
             v.push_back(r[f]);
         return v;
     };
-    const auto sum = [&](std::size_t f) {
+    const auto sum = [&](const char *name) {
+        const auto f = static_cast<std::size_t>(
+            std::find_if(rank_fields.begin(), rank_fields.end(),
+                         [&](const char *field) { return std::strcmp(field, name) == 0; }) -
+            rank_fields.begin());
         double s = 0.0;
         for (const auto &r : ranks)
             s += r[f];
         return s;
     };
-    const auto field = [](const char *name) {
-        return static_cast<std::size_t>(
-            std::find_if(rank_fields.begin(), rank_fields.end(),
-                         [&](const char *f) { return std::strcmp(f, name) == 0; }) -
-            rank_fields.begin());
-    };
-    nlohmann::ordered_json j = window_json(
-        o, world_of(sim), n, sec, sum(field("cpu_use")) / static_cast<double>(ranks.size()),
-        after.deals - before.deals, sum(field("stolen_chunks_per_step")));
-    j["ranks"] = t.size();
+    nlohmann::ordered_json j =
+        window_json(o, whole, n, sec, sum("cpu_use") / static_cast<double>(ranks.size()), rebuilds,
+                    sum("stolen_chunks_per_step"));
+    j["ranks"] = ranks.size();
     j["reduction_us"] = 1e6 * reduction;
     nlohmann::ordered_json per;
     for (std::size_t f = 0; f < rank_fields.size(); ++f)
@@ -261,6 +249,32 @@ int time_on_ranks(Simulation &sim, const TimeOptions &o, Transport &t) {
         j["stage_seconds"] = st;
     }
     std::cout << j.dump() << "\n";
+}
+
+int time_on_ranks(Simulation &sim, const TimeOptions &o, Transport &t) {
+    Simulation::Impl &m = Simulation::Access::impl(sim);
+    Piece &piece = *m.piece;
+    sim.step(o.after);
+    m.sync(); // the whole world at the window's start, on rank 0: its mobile disks
+    const std::size_t n = world_of(sim).particles.mobile_count();
+    piece.world().profiling = o.profile;
+    const PieceTraffic before = piece.traffic();
+    const auto stolen0 = piece.world().stolen_chunks();
+    TimedExchange timed(piece);
+    t.any(false); // every rank at the start before the clock
+    const std::clock_t c0 = std::clock();
+    const auto t0 = Clock::now();
+    sim.step(o.steps);
+    t.any(false); // and every rank through the window before it stops
+    const double sec = seconds_since(t0);
+    const double cpu = cpu_seconds_since(c0);
+    const auto mine =
+        rank_figures(piece, before, stolen0, timed, o.steps, cpu / std::max(sec, 1e-12));
+    const double reduction = reduction_seconds(t);
+    const std::vector<Bytes> all = t.gather(as_bytes(mine));
+    m.sync();
+    if (t.rank() == 0)
+        print_ranks(o, world_of(sim), n, sec, piece.traffic().deals - before.deals, all, reduction);
     return 0;
 }
 
