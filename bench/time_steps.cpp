@@ -271,7 +271,8 @@ int time_on_ranks(Simulation &sim, const TimeOptions &o, Transport &t) {
     const auto mine =
         rank_figures(piece, before, stolen0, timed, o.steps, cpu / std::max(sec, 1e-12));
     const double reduction = reduction_seconds(t);
-    const std::vector<Bytes> all = t.gather(as_bytes(mine));
+    std::vector<Bytes> all;
+    t.gather(as_bytes(mine), all);
     m.sync();
     if (t.rank() == 0)
         print_ranks(o, world_of(sim), n, sec, piece.traffic().deals - before.deals, all, reduction);
