@@ -9,11 +9,12 @@ Per step, on each rank of n = N / P own disks and g n ghosts:
                                    bytes (x, z, vx, vz, theta, omega) a ghost, all through one link
   reduction ceil(log2 P) alpha (1 + 2/16)   the skin test's every step, and the run loop's
                                    blow-up and stop checks every 16 steps
-  deal      (c n + a2a(P)) / K     at each rebuild of the list, every K steps: c seconds per own
-                                   disk measured (the local world made anew), a2a(P): 2 x 2 (P-1)
-                                   point-to-point messages (records and ghost requests, posted
-                                   to every rank, empty ones too), 2 all-to-alls of the sizes,
-                                   the cuts' histogram (4096 counts) reduced
+  deal      (c n + a2a(P, m)) / K  at each rebuild of the list, every K steps: c seconds per own
+                                   disk measured (the local world dealt anew, its list found: a
+                                   serial rebuild's share counted again, which R holds already),
+                                   a2a: 2 all-to-alls of the sizes, the records and the ghosts'
+                                   requests to the m neighbours only, the cuts' histogram
+                                   (4096 counts) reduced
 Efficiency: (n / R) / (time per step).
 
 Usage: bench/mpi_model.py [results/mpi.json]   prints a Markdown table.
@@ -48,15 +49,21 @@ def measured(kind):
     return rate, c, k, n_max
 
 
-def a2a(p):
-    return (4 * (p - 1) + 2 * (p - 1)) * ALPHA + math.ceil(math.log2(p)) * (ALPHA + 4096 * 8 / BETA)
+def a2a(p, m):
+    """A deal's messages: two all-to-alls of the sizes (8 bytes to each rank; Bruck's
+    algorithm, ceil(log2 P) rounds of P / 2 sizes each), the records and the ghosts' requests to
+    the m neighbours only, the cuts' histogram (4096 counts; with a 2-D grid, 1024 more per
+    slab) reduced."""
+    rounds = math.ceil(math.log2(p))
+    return (2 * rounds * (ALPHA + 4 * p / BETA) + 2 * m * ALPHA
+            + rounds * (ALPHA + 4096 * 8 / BETA))
 
 
 def step(n, g, m, p, rate, c, k):
     compute = n * (1 + g) / rate
     ghost = m * ALPHA + g * n * GHOST_BYTES / BETA if p > 1 else 0.0  # all bytes through one link
     reduce = math.ceil(math.log2(p)) * ALPHA * (1 + 2 / 16) if p > 1 else 0.0
-    deal = (c * n + a2a(p)) / k if p > 1 else 0.0
+    deal = (c * n + a2a(p, m)) / k if p > 1 else 0.0
     return n / rate, compute, ghost, reduce, deal
 
 
@@ -91,7 +98,7 @@ for kind in ("bonded", "unbonded"):
 for name, p, n, g, m, rate, c, k in cases:
     ideal, compute, ghost, reduce, deal = step(n, g, m, p, rate, c, k)
     t = compute + ghost + reduce + deal
-    t_fast = compute + ghost + reduce + a2a(p) / k
+    t_fast = compute + ghost + reduce + a2a(p, m) / k
     L.append(f"| {name} | {p} | {n:,.0f} | {g:.2e} | {1e3 * compute:.2f} | {1e6 * ghost:.1f} | {1e6 * reduce:.1f} | "
              f"{1e3 * deal:.2f} | {100 * ideal / t:.0f} % | {100 * ideal / t_fast:.0f} % |")
 out = ["Measured: " + "; ".join(
