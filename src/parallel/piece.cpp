@@ -233,10 +233,37 @@ Piece::Piece(const World &whole, Transport &transport)
     deal(Source{whole.state(), global, all}, false);
     local_.take_clock(whole);
     local_.attach(this);
+    warm_buffers();
 }
 
 Piece::~Piece() {
     local_.attach(nullptr);
+}
+
+// The deals' buffers given the memory a deal of this piece will take (touched: faulted in
+// now, while the run is set up, rather than in its first deal), with room for a tenth more.
+void Piece::warm_buffers() {
+    Buffers &bf = *buf_;
+    const WorldStateView s = local_.state();
+    const std::size_t m = s.particles.size() + s.particles.size() / 10;
+    const std::size_t pairs = s.pairs.size() + s.pairs.size() / 10;
+    const std::size_t bonds = s.bonds.size() + s.bonds.size() / 10;
+    size_state(bf.spare, m, Extras::of(s));
+    bf.spare.pairs.resize(pairs);
+    bf.spare.bonds.resize(bonds);
+    if (!s.pair_rolling.empty())
+        bf.spare.pair_rolling.resize(pairs);
+    const auto touch = [](auto &v, std::size_t n) {
+        v.resize(n);
+        v.clear();
+    };
+    bf.disks.resize(static_cast<std::size_t>(t_.size()));
+    touch(bf.disks[static_cast<std::size_t>(t_.rank())], m);
+    touch(bf.got_disks, m);
+    touch(bf.order, m);
+    touch(bf.renumber, m);
+    touch(bf.global, m);
+    touch(bf.own, m);
 }
 
 std::size_t Piece::local_of(std::uint64_t global) const {

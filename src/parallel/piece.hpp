@@ -75,6 +75,7 @@ private:
     struct Source; // what a deal takes the disks from
     void deal(const Source &src, bool exchange);
     void plan_ghosts();
+    void warm_buffers();
     std::size_t local_of(std::uint64_t global) const; // npos when not held
     std::uint64_t global_of_id(std::int64_t id) const;
     void take_events();
