@@ -338,15 +338,18 @@ void World::rebuild_neighbours(const Pass &pass) {
     if (profiling)
         profile_.neighbours += pass.prepared + seconds_between(pass.start, Clock::now());
     StageTimer t(profiling, profile_.neighbours);
+    find_list();
+}
+
+void World::find_list() {
     // The padded lists only where sum_pair_forces reads them (no bonds, no viscosity).
-    nlist_.set_padded(!pass.bonded && def_.viscosity == 0.0);
+    nlist_.set_padded(!bonds_.formed() && def_.viscosity == 0.0);
     nlist_.rebuild(particles, &split_pairs_);
 }
 
 void World::rebuild_list() {
     prepare_splits(); // for the disks there are now
-    nlist_.set_padded(!bonds_.formed() && def_.viscosity == 0.0);
-    nlist_.rebuild(particles, &split_pairs_);
+    find_list();
 }
 
 void World::take_clock(const World &from) {

@@ -144,7 +144,7 @@ public:
     // piece's): the same answer on every rank.
     virtual bool any_moved(bool here) = 0;
     // In place of the neighbour list's rebuild: the disks, their histories and bonds dealt
-    // anew among the pieces (World::restore) and the list found again (rebuild_list).
+    // anew among the pieces (World::swap_in) and the list found again (rebuild_list).
     virtual void redistribute(World &w) = 0;
     // After the update: the ghosts given their owners' state at t + dt.
     virtual void update_ghosts(World &w) = 0;
@@ -256,6 +256,7 @@ private:
     void corotational_bond_stage(const Pass &pass, PassTimes &own);
     void disk_stage(const Pass &pass, PassTimes &own);
     void rebuild_neighbours(const Pass &pass);
+    void find_list(); // the list found anew on the threads of split_pairs_
     void end_pass(const Pass &pass, const PassTimes &main);
     void prepare_contacts();
     void size_pair_slots(); // the pairs' force slots at the list's length

@@ -187,6 +187,36 @@ void place(WorldState &st, std::size_t k, const DiskRecord &d, Extras e) {
     st.lost += d.active ? 0U : 1U;
 }
 
+// The pairs (or bonds) a deal keeps, in storage order: this rank's own, `count` of them in
+// its world's order (`mine(k, i, j)`: whether item k is kept, and its new places i < j),
+// merged with the others' records, sorted (`place(rec, i, j)`: whether both its disks are
+// held, and where); `take_mine(k, i, j)` and `take(rec, i, j)` add each in turn.
+template <class Rec, class Mine, class Place, class TakeMine, class Take>
+void merge_kept(std::size_t count, Mine &&mine, const std::vector<Rec> &others, Place &&place,
+                TakeMine &&take_mine, Take &&take) {
+    std::size_t o = 0;
+    std::uint32_t oi = 0, oj = 0;
+    const auto next = [&] {
+        while (o < others.size() && !place(others[o], oi, oj))
+            ++o;
+    };
+    const auto take_other = [&] {
+        take(others[o++], oi, oj);
+        next();
+    };
+    next();
+    for (std::size_t k = 0; k < count; ++k) {
+        std::uint32_t i = 0, j = 0;
+        if (!mine(k, i, j))
+            continue;
+        while (o < others.size() && (oi < i || (oi == i && oj < j)))
+            take_other();
+        take_mine(k, i, j);
+    }
+    while (o < others.size())
+        take_other();
+}
+
 } // namespace
 
 // A world's state to deal the disks from, with each disk's storage index in the whole world
@@ -441,68 +471,45 @@ void Piece::deal(const Source &src, bool exchange) {
         return it != global.end() && *it == g ? static_cast<std::size_t>(it - global.begin())
                                               : npos;
     };
-    const auto place = [&](std::uint64_t gi, std::uint64_t gj, std::uint32_t &i, std::uint32_t &j) {
-        const std::size_t a = new_place(gi), b = new_place(gj);
+    const auto place = [&](const auto &rec, std::uint32_t &i, std::uint32_t &j) {
+        const std::size_t a = new_place(rec.gi), b = new_place(rec.gj);
         i = static_cast<std::uint32_t>(a);
         j = static_cast<std::uint32_t>(b);
         return a != npos && b != npos;
     };
-    const auto before = [](std::uint32_t i, std::uint32_t j, std::uint32_t a, std::uint32_t b) {
-        return i < a || (i == a && j < b);
+    const auto kept_pair = [&](std::size_t k, std::uint32_t &i, std::uint32_t &j) {
+        const PairContact &pc = s.pairs[k];
+        i = renumber[pc.i];
+        j = renumber[pc.j];
+        return kept(pc.i, pc.j);
     };
-    {
-        std::size_t o = 0;
-        std::uint32_t oi = 0, oj = 0;
-        const auto next_other = [&] {
-            while (o < got_pairs.size() && !place(got_pairs[o].gi, got_pairs[o].gj, oi, oj))
-                ++o;
-        };
-        const auto take_other = [&] {
-            st.pairs.push_back({oi, oj, got_pairs[o].s});
-            if (rolling)
-                st.pair_rolling.push_back(got_pairs[o].rolling);
-            ++o;
-            next_other();
-        };
-        next_other();
-        for (std::size_t k = 0; k < s.pairs.size(); ++k) {
-            const PairContact &pc = s.pairs[k];
-            if (!kept(pc.i, pc.j))
-                continue;
-            const std::uint32_t i = renumber[pc.i], j = renumber[pc.j];
-            while (o < got_pairs.size() && before(oi, oj, i, j))
-                take_other();
-            st.pairs.push_back({i, j, pc.s});
+    merge_kept(
+        s.pairs.size(), kept_pair, got_pairs, place,
+        [&](std::size_t k, std::uint32_t i, std::uint32_t j) {
+            st.pairs.push_back({i, j, s.pairs[k].s});
             if (rolling)
                 st.pair_rolling.push_back(s.pair_rolling[k]);
-        }
-        while (o < got_pairs.size())
-            take_other();
-    }
-    {
-        std::size_t o = 0;
-        std::uint32_t oi = 0, oj = 0;
-        const auto next_other = [&] {
-            while (o < got_bonds.size() && !place(got_bonds[o].gi, got_bonds[o].gj, oi, oj))
-                ++o;
-        };
-        const auto take_other = [&] {
-            const BondRecord &br = got_bonds[o++];
-            st.bonds.push_back({oi, oj, br.dx, br.dz, br.dlen});
-            next_other();
-        };
-        next_other();
-        for (const Bond &b : s.bonds) {
-            if (!kept(b.i, b.j))
-                continue;
-            const std::uint32_t i = renumber[b.i], j = renumber[b.j];
-            while (o < got_bonds.size() && before(oi, oj, i, j))
-                take_other();
-            st.bonds.push_back({i, j, b.dx, b.dz, b.dlen});
-        }
-        while (o < got_bonds.size())
-            take_other();
-    }
+        },
+        [&](const PairRecord &pr, std::uint32_t i, std::uint32_t j) {
+            st.pairs.push_back({i, j, pr.s});
+            if (rolling)
+                st.pair_rolling.push_back(pr.rolling);
+        });
+    const auto kept_bond = [&](std::size_t k, std::uint32_t &i, std::uint32_t &j) {
+        const Bond &bd = s.bonds[k];
+        i = renumber[bd.i];
+        j = renumber[bd.j];
+        return kept(bd.i, bd.j);
+    };
+    merge_kept(
+        s.bonds.size(), kept_bond, got_bonds, place,
+        [&](std::size_t k, std::uint32_t i, std::uint32_t j) {
+            const Bond &bd = s.bonds[k];
+            st.bonds.push_back({i, j, bd.dx, bd.dz, bd.dlen});
+        },
+        [&](const BondRecord &br, std::uint32_t i, std::uint32_t j) {
+            st.bonds.push_back({i, j, br.dx, br.dz, br.dlen});
+        });
     st.bonds_formed_count = st.bonds.size();
     got_pairs.clear();
     got_bonds.clear();

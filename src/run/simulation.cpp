@@ -13,6 +13,7 @@
 #include "run/stabilise.hpp"
 #include "scenario/scenario_loader.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -447,10 +448,15 @@ void Simulation::one_step() {
     World &w = *m.world;
     if (m.piece) {
         m.piece->step();
-        if (m.probes.empty())
-            w.take_clock(m.piece->world());
-        else
+        // The probes' disks gathered at the steps a probe records (record_probes).
+        const std::uint64_t at = m.piece->world().steps();
+        const bool probed = std::any_of(m.s.probes.begin(), m.s.probes.end(), [&](const auto &p) {
+            return at % static_cast<std::uint64_t>(p.every) == 0;
+        });
+        if (probed)
             m.piece->gather_disks(m.probes, w);
+        else
+            w.take_clock(m.piece->world());
     } else {
         w.step();
         m.cracks.insert(m.cracks.end(), w.step_events().begin(), w.step_events().end());
